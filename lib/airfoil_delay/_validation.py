@@ -1,0 +1,59 @@
+"""Input checks shared by the public functions.
+
+Every check raises ``ValueError`` naming the parameter and the allowed range, so
+that bad input never turns into a silent wrong number.
+"""
+import math
+
+import numpy as np
+
+__all__ = ["finite_scalar", "finite_array", "square_matrix", "speeds"]
+
+
+def finite_scalar(name, value, *, low=None, high=None, low_open=False, high_open=False):
+    """Return ``value`` as a float after checking it is finite and in range.
+
+    ``low``/``high`` are inclusive bounds unless ``low_open``/``high_open``.
+    """
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a real number, got {value!r}") from None
+    if not math.isfinite(x):
+        raise ValueError(f"{name} must be finite, got {x!r}")
+    if low is not None and (x < low or (low_open and x == low)):
+        raise ValueError(f"{name} must be {'>' if low_open else '>='} {low}, got {x!r}")
+    if high is not None and (x > high or (high_open and x == high)):
+        raise ValueError(f"{name} must be {'<' if high_open else '<='} {high}, got {x!r}")
+    return x
+
+
+def finite_array(name, value, *, dtype=float, ndim=None):
+    """Return ``value`` as an ndarray after checking that every entry is finite."""
+    try:
+        a = np.asarray(value, dtype=dtype)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be an array of numbers") from None
+    if ndim is not None and a.ndim != ndim:
+        raise ValueError(f"{name} must have {ndim} dimension(s), got shape {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name} must contain only finite values")
+    return a
+
+
+def square_matrix(name, value, n=None, *, dtype=float):
+    """Return a finite square matrix, of size ``n`` when given."""
+    a = finite_array(name, value, dtype=dtype, ndim=2)
+    if a.shape[0] != a.shape[1]:
+        raise ValueError(f"{name} must be square, got shape {a.shape}")
+    if n is not None and a.shape[0] != n:
+        raise ValueError(f"{name} must be {n}x{n}, got shape {a.shape}")
+    return a
+
+
+def speeds(value, name="V"):
+    """Return flow speeds as a float array, checking they are finite and >= 0."""
+    v = finite_array(name, value)
+    if np.any(v < 0):
+        raise ValueError(f"{name} (flow speed, m/s) must be >= 0, got min {v.min()!r}")
+    return v

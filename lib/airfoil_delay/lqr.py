@@ -1,0 +1,276 @@
+"""LQR state-feedback design (Sec. 3.1, Eqs. 12-15; Tables 2, 4, 5 and 7).
+
+The gain ``G`` (2 x 4) acts on ``y = [h, alpha, h_dot, alpha_dot]`` through
+``w = -G y``. The paper prints it as the displacement and velocity gains of
+Eq. (10), ``G = [g^T f^T]``, each printed row by row.
+"""
+import dataclasses
+import math
+
+import control
+import numpy as np
+
+from ._validation import finite_array, finite_scalar, square_matrix
+from .model import state_space
+from .tracking import track_eigenvalues
+
+__all__ = ["bryson", "LQRWeighting", "LQR_CASES", "lqr_gain", "split_gain", "join_gain",
+           "closed_loop_poles", "associate_poles", "LQRDesign", "design_lqr"]
+
+
+def bryson(maxima):
+    """Diagonal weight by Bryson's rule, Eqs. (14)-(15): ``W_ii = 1 / max_i**2``.
+
+    Parameters
+    ----------
+    maxima : array_like
+        Largest desired value of each component (> 0). ``math.inf`` leaves the
+        component unweighted (``W_ii = 0``), as for the velocities of cases 1-3.
+
+    Returns
+    -------
+    ndarray
+        The diagonal matrix.
+
+    Examples
+    --------
+    >>> bryson([0.01, 0.01, math.inf, math.inf]).diagonal().round(6).tolist()
+    [10000.0, 10000.0, 0.0, 0.0]
+    """
+    x = np.asarray(maxima, dtype=float)
+    if x.ndim != 1 or x.size == 0 or np.any(np.isnan(x)) or np.any(x <= 0):
+        raise ValueError("Bryson maxima must be a 1-D array of values > 0 (math.inf for no weight)")
+    return np.diag(1.0 / x ** 2)
+
+
+@dataclasses.dataclass(frozen=True)
+class LQRWeighting:
+    """LQR weights by Bryson's rule from desired maxima (Table 7).
+
+    Attributes
+    ----------
+    name : str
+    y_max : tuple of 4 floats
+        Maxima of ``h`` (m), ``alpha`` (rad), ``h_dot`` (m/s), ``alpha_dot``
+        (rad/s); ``math.inf`` for no weight.
+    w_max : tuple of 2 floats
+        Maxima of the two control inputs (1 gives ``R = I``).
+    """
+
+    name: str
+    y_max: tuple
+    w_max: tuple = (1.0, 1.0)
+
+    @property
+    def Q(self):
+        """State weight Q (Eq. 14)."""
+        return bryson(self.y_max)
+
+    @property
+    def R(self):
+        """Control weight R (Eq. 15)."""
+        return bryson(self.w_max)
+
+
+_INF = math.inf
+#: The four weightings of Table 7 (case 1 is used everywhere else in the paper).
+LQR_CASES = {
+    1: LQRWeighting("case 1", (0.01, 0.01, _INF, _INF)),
+    2: LQRWeighting("case 2", (0.1, 0.1, _INF, _INF)),
+    3: LQRWeighting("case 3", (0.001, 0.001, _INF, _INF)),
+    4: LQRWeighting("case 4", (0.01, 0.01, 0.1, 0.1)),
+}
+
+
+def _weighting(weighting):
+    if isinstance(weighting, LQRWeighting):
+        return weighting
+    if weighting in LQR_CASES:
+        return LQR_CASES[weighting]
+    raise ValueError(f"weighting must be an LQRWeighting or a Table 7 case in "
+                     f"{sorted(LQR_CASES)}, got {weighting!r}")
+
+
+def _stabilisable(A, B):
+    """PBH test on the closed right half-plane: rank [lambda I - A, B] = n."""
+    n = A.shape[0]
+    for lam in np.linalg.eigvals(A):
+        if lam.real >= 0:
+            s = np.linalg.svd(np.hstack([lam * np.eye(n) - A, B]), compute_uv=False)
+            if s[-1] <= 1e-10 * s[0]:
+                return False, lam
+    return True, None
+
+
+def lqr_gain(A, B, Q, R):
+    """Optimal state-feedback gain G minimising Eq. (13), via ``control.lqr``.
+
+    Parameters
+    ----------
+    A : (n, n) array_like
+    B : (n, m) array_like
+    Q : (n, n) array_like, symmetric positive semi-definite
+    R : (m, m) array_like, symmetric positive definite
+
+    Returns
+    -------
+    G : (m, n) ndarray
+        The gain of ``w = -G y``; ``A - B G`` is Hurwitz.
+
+    Raises
+    ------
+    ValueError
+        On mismatched shapes, non-finite entries, Q not PSD or R not PD, (A, B)
+        not stabilisable, or a Riccati solution that does not stabilise.
+
+    Examples
+    --------
+    >>> from airfoil_delay import state_space, LQR_CASES
+    >>> A, B = state_space(30.0)
+    >>> G = lqr_gain(A, B, LQR_CASES[1].Q, LQR_CASES[1].R)
+    >>> G.round(2)[0].tolist()
+    [375.53, 48.0, 16.91, 7.94]
+    """
+    A = square_matrix("A", A)
+    n = A.shape[0]
+    B = finite_array("B", B, ndim=2)
+    if B.shape[0] != n:
+        raise ValueError(f"B must have {n} rows to match A, got shape {B.shape}")
+    Q = square_matrix("Q", Q, n)
+    R = square_matrix("R", R, B.shape[1])
+    if not np.allclose(Q, Q.T) or np.linalg.eigvalsh((Q + Q.T) / 2)[0] < -1e-12 * max(1, abs(Q).max()):
+        raise ValueError("Q must be symmetric positive semi-definite")
+    if not np.allclose(R, R.T) or np.linalg.eigvalsh((R + R.T) / 2)[0] <= 0:
+        raise ValueError("R must be symmetric positive definite")
+    ok, lam = _stabilisable(A, B)
+    if not ok:
+        raise ValueError(f"(A, B) is not stabilisable: the mode {lam:.4g} cannot be moved by B")
+    try:
+        G, _, poles = control.lqr(A, B, Q, R)
+    except Exception as err:  # slycot/scipy raise various types
+        raise ValueError(f"the LQR Riccati equation has no stabilising solution: {err}") from None
+    G = np.asarray(G, dtype=float)
+    if np.max(np.linalg.eigvals(A - B @ G).real) >= 0:
+        raise ValueError("the LQR gain does not stabilise the system: (Q, A) is not "
+                         "detectable on the unstable modes; weight more states")
+    return G
+
+
+def split_gain(G):
+    """Split ``G = [g^T f^T]`` into the paper's velocity and displacement gains.
+
+    Parameters
+    ----------
+    G : (q, 2q) array_like
+
+    Returns
+    -------
+    f, g : (q, q) ndarrays
+        ``f = G[:, q:].T`` and ``g = G[:, :q].T``, so that ``u = -f^T x_dot - g^T x``
+        (Eq. 10). The paper prints each row by row.
+    """
+    G = finite_array("G", G, ndim=2)
+    q = G.shape[0]
+    if G.shape[1] != 2 * q:
+        raise ValueError(f"G must be q x 2q, got shape {G.shape}")
+    return G[:, q:].T.copy(), G[:, :q].T.copy()
+
+
+def join_gain(f, g):
+    """Inverse of :func:`split_gain`: ``G = [g^T f^T]`` from printed f and g."""
+    f = square_matrix("f", f)
+    g = square_matrix("g", g, f.shape[0])
+    return np.hstack([g.T, f.T])
+
+
+def closed_loop_poles(A, B, G):
+    """Eigenvalues of ``A - B G`` (the controlled system without delay)."""
+    return np.linalg.eigvals(np.asarray(A) - np.asarray(B) @ np.asarray(G))
+
+
+def associate_poles(A, B, G, steps=400):
+    """Pair each closed-loop pole with the open-loop pole it comes from.
+
+    The poles of ``A - s B G`` are followed by continuity for ``s`` from 0 to 1;
+    this is how a controlled pair is "associated" with an uncontrolled mode.
+
+    Returns
+    -------
+    open_loop, closed_loop : (n,) complex ndarrays
+        ``closed_loop[k]`` is where ``open_loop[k]`` ends.
+    """
+    A = np.asarray(A, dtype=float)
+    BG = np.asarray(B, dtype=float) @ np.asarray(G, dtype=float)
+    s = np.linspace(0.0, 1.0, int(steps) + 1)[:, None, None]
+    path = track_eigenvalues(np.linalg.eigvals(A[None] - s * BG[None]))
+    return path[0], path[-1]
+
+
+@dataclasses.dataclass(frozen=True)
+class LQRDesign:
+    """An LQR controller at one speed, with the quantities Tables 2, 4 and 5 print.
+
+    Attributes
+    ----------
+    V : float
+        Flow speed, m/s.
+    weighting : LQRWeighting
+    A, B, Q, R, G : ndarrays
+    f, g : (2, 2) ndarrays
+        Velocity and displacement gains (Eq. 10), as printed.
+    lambda_uncontrolled : (2,) complex ndarray
+        ``[lambda_1, lambda_3]``: the poles of positive imaginary part of the
+        uncontrolled pairs 1,2 (the unstable mode above V_f: largest real part)
+        and 3,4.
+    lambda_controlled : (2,) complex ndarray
+        The controlled poles associated with them (:func:`associate_poles`).
+    """
+
+    V: float
+    weighting: LQRWeighting
+    A: np.ndarray
+    B: np.ndarray
+    Q: np.ndarray
+    R: np.ndarray
+    G: np.ndarray
+    f: np.ndarray
+    g: np.ndarray
+    lambda_uncontrolled: np.ndarray
+    lambda_controlled: np.ndarray
+
+
+def design_lqr(V, weighting=1, params=None):
+    """LQR controller of the airfoil at speed ``V`` (Sec. 4.1-4.2).
+
+    Parameters
+    ----------
+    V : float
+        Flow speed, m/s (>= 0).
+    weighting : int or LQRWeighting, optional
+        A Table 7 case number (1 by default) or custom weights.
+    params : AirfoilParameters, optional
+
+    Returns
+    -------
+    LQRDesign
+
+    Examples
+    --------
+    >>> d = design_lqr(30.0)
+    >>> np.round(d.lambda_controlled[0], 2)
+    np.complex128(-6.46+27.95j)
+    """
+    V = finite_scalar("V", V, low=0.0)
+    w = _weighting(weighting)
+    A, B = state_space(V, params)
+    G = lqr_gain(A, B, w.Q, w.R)
+    f, g = split_gain(G)
+    open_loop, closed = associate_poles(A, B, G)
+    up = open_loop.imag > 0
+    if up.sum() != 2:
+        raise ValueError(f"at V = {V:g} m/s a mode of the uncontrolled airfoil is not "
+                         "oscillatory; the paper's pole pairs are undefined")
+    order = np.argsort(-open_loop[up].real)
+    return LQRDesign(V=V, weighting=w, A=A, B=B, Q=w.Q, R=w.R, G=G, f=f, g=g,
+                     lambda_uncontrolled=open_loop[up][order],
+                     lambda_controlled=closed[up][order])

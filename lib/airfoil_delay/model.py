@@ -1,0 +1,310 @@
+"""Aeroelastic model of the two-degree-of-freedom airfoil (Sec. 2, Eqs. 1-8).
+
+Quasi-steady aerodynamics (Theodorsen's C(k) = 1). Every function takes the flow
+speed ``V`` in m/s as a scalar or an array, and ``params`` (an
+:class:`AirfoilParameters`, Table 1 by default).
+
+The state is ``y = [h, alpha, h_dot, alpha_dot]`` and the control enters as an
+acceleration (``b = M`` in Eq. 9), so that ``B = [0; I]``: with this choice the
+LQR gains of Tables 2, 4 and 5 are reproduced to every printed digit.
+"""
+import dataclasses
+import math
+
+import numpy as np
+from scipy.optimize import brentq
+
+from ._validation import finite_scalar, speeds
+from .parameters import AirfoilParameters
+from .tracking import match_to, track_eigenvalues
+
+__all__ = [
+    "structural_matrices", "aerodynamic_matrices", "system_matrices", "state_space",
+    "eigenvalues", "ModeBranches", "mode_branches", "flutter_speed", "divergence_speed",
+    "frequency_crossing",
+]
+
+
+def _params(params):
+    if params is None:
+        return AirfoilParameters()
+    if not isinstance(params, AirfoilParameters):
+        raise ValueError(f"params must be an AirfoilParameters or None, got {type(params).__name__}")
+    return params
+
+
+def structural_matrices(params=None):
+    """Structural mass, damping and stiffness matrices M_s, C_s, K_s of Eqs. (5)-(7).
+
+    Returns
+    -------
+    Ms, Cs, Ks : (2, 2) ndarrays, all symmetric.
+    """
+    p = _params(params)
+    return p.structural_mass(), np.diag([p.c_h, p.c_alpha]), np.diag([p.k_h, p.k_alpha])
+
+
+def aerodynamic_matrices(V, params=None):
+    """Quasi-steady aerodynamic matrices M_aero, C_aero, K_aero of Eqs. (5)-(7).
+
+    Parameters
+    ----------
+    V : float or array_like
+        Flow speed(s), m/s, >= 0.
+    params : AirfoilParameters, optional
+
+    Returns
+    -------
+    Ma, Ca, Ka : ndarrays of shape ``np.shape(V) + (2, 2)``.
+        ``Ma`` is symmetric; ``Ca`` and ``Ka`` are not.
+
+    Examples
+    --------
+    >>> Ma, Ca, Ka = aerodynamic_matrices(0.0)
+    >>> bool(np.allclose(Ma, Ma.T)), bool(np.all(Ca == 0)), bool(np.all(Ka == 0))
+    (True, True, True)
+    """
+    p = _params(params)
+    v = speeds(V)
+    a, b = p.a_bar, p.b
+    q = math.pi * p.rho_a * p.s_p
+    Ma = q * np.array([[b ** 2, -b ** 3 * a], [-b ** 3 * a, b ** 4 * (1 / 8 + a ** 2)]])
+    C1 = q * np.array([[2 * b, b ** 2 * (1 + 2 * (0.5 - a))],
+                       [-2 * b ** 2 * (0.5 + a), -2 * b ** 3 * a * (0.5 - a)]])
+    K1 = q * np.array([[0.0, 2 * b], [0.0, -2 * b ** 2 * (0.5 + a)]])
+    v = v[..., None, None]
+    return np.broadcast_to(Ma, v.shape[:-2] + (2, 2)).copy(), v * C1, v ** 2 * K1
+
+
+def system_matrices(V, params=None):
+    """Total mass, damping and stiffness M, C, K of Eq. (4) at speed(s) ``V``."""
+    Ms, Cs, Ks = structural_matrices(params)
+    Ma, Ca, Ka = aerodynamic_matrices(V, params)
+    return Ms + Ma, Cs + Ca, Ks + Ka
+
+
+def state_space(V, params=None):
+    """State-space pair (A, B) of Eq. (12) with ``y = [h, alpha, h_dot, alpha_dot]``.
+
+    Parameters
+    ----------
+    V : float or array_like
+        Flow speed(s), m/s, >= 0.
+    params : AirfoilParameters, optional
+        Table 1 by default.
+
+    Returns
+    -------
+    A : ndarray, shape ``np.shape(V) + (4, 4)``
+        ``[[0, I], [-M^-1 K, -M^-1 C]]``.
+    B : (4, 2) ndarray
+        ``[[0], [I]]``: the control is an acceleration (``b = M`` in Eq. 9).
+
+    Examples
+    --------
+    >>> A, B = state_space(30.0)
+    >>> A.shape, B.shape
+    ((4, 4), (4, 2))
+    """
+    M, C, K = system_matrices(V, params)
+    Minv = np.linalg.inv(M)
+    A = np.zeros(M.shape[:-2] + (4, 4))
+    A[..., :2, 2:] = np.eye(2)
+    A[..., 2:, :2] = -Minv @ K
+    A[..., 2:, 2:] = -Minv @ C
+    B = np.vstack([np.zeros((2, 2)), np.eye(2)])
+    return A, B
+
+
+def eigenvalues(V, params=None):
+    """Eigenvalues of the uncontrolled airfoil (Eq. 8) at speed(s) ``V``.
+
+    Returns
+    -------
+    ndarray, shape ``np.shape(V) + (4,)``
+        In no particular order; use :func:`mode_branches` to follow modes I and II.
+    """
+    return np.linalg.eigvals(state_space(V, params)[0])
+
+
+def _upper(eigs):
+    """The eigenvalues with positive imaginary part, sorted by frequency."""
+    up = eigs[eigs.imag > 0]
+    return up[np.argsort(up.imag)]
+
+
+@dataclasses.dataclass(frozen=True)
+class ModeBranches:
+    """Modes I and II of the uncontrolled airfoil followed along the speed.
+
+    Attributes
+    ----------
+    V : (N,) ndarray
+        Flow speeds, m/s.
+    lambda_I, lambda_II : (N,) complex ndarrays
+        The eigenvalue with positive imaginary part of each mode. Mode I is the
+        one of lower frequency at ``V[0]`` (10.94 rad/s at V = 0 in the paper).
+    """
+
+    V: np.ndarray
+    lambda_I: np.ndarray
+    lambda_II: np.ndarray
+
+
+def mode_branches(V, params=None):
+    """Follow modes I and II by continuity over increasing speeds ``V``.
+
+    Parameters
+    ----------
+    V : (N,) array_like
+        Increasing flow speeds, m/s, sampled finely enough to follow the
+        branches (the paper's case: 0.1 m/s is ample).
+    params : AirfoilParameters, optional
+
+    Returns
+    -------
+    ModeBranches
+
+    Raises
+    ------
+    ValueError
+        If ``V`` is not increasing or a mode is not oscillatory at some speed.
+    """
+    v = speeds(V)
+    if v.ndim != 1 or v.size < 2 or np.any(np.diff(v) <= 0):
+        raise ValueError("V must be a 1-D array of at least two increasing speeds")
+    eigs = eigenvalues(v, params)
+    n_osc = np.sum(eigs.imag > 0, axis=1)
+    if np.any(n_osc != 2):
+        bad = v[np.argmax(n_osc != 2)]
+        raise ValueError(f"mode_branches needs both modes oscillatory; at V = {bad:g} m/s "
+                         "an eigenvalue is real")
+    # The two eigenvalues of positive imaginary part at each speed; mode I is
+    # the lower frequency at V[0], and continuity decides from there on.
+    upper = np.take_along_axis(eigs, np.argsort(eigs.imag, axis=1), axis=1)[:, 2:]
+    tracked = track_eigenvalues(upper)
+    return ModeBranches(V=v, lambda_I=tracked[:, 0], lambda_II=tracked[:, 1])
+
+
+def _abscissa_oscillatory(v, params):
+    """Largest real part among eigenvalues with positive imaginary part."""
+    eigs = eigenvalues(v, params)
+    return np.max(np.where(eigs.imag > 0, eigs.real, -np.inf), axis=-1)
+
+
+def flutter_speed(params=None, v_max=200.0):
+    """Flutter speed V_f and flutter angular frequency omega_f (Sec. 2).
+
+    The lowest speed where an oscillatory eigenvalue crosses the imaginary axis,
+    bracketed on a grid and refined by Brent's method to machine precision.
+
+    Parameters
+    ----------
+    params : AirfoilParameters, optional
+    v_max : float, optional
+        Highest speed searched, m/s (> 0).
+
+    Returns
+    -------
+    V_f : float
+        Flutter speed, m/s (23.46 m/s for Table 1).
+    omega_f : float
+        Imaginary part of the crossing eigenvalue, rad/s (24.32 rad/s).
+
+    Raises
+    ------
+    ValueError
+        If the airfoil is unstable at V = 0 or does not flutter below ``v_max``.
+
+    Examples
+    --------
+    >>> V_f, omega_f = flutter_speed()
+    >>> round(V_f, 2), round(omega_f, 2)
+    (23.46, 24.32)
+    """
+    v_max = finite_scalar("v_max", v_max, low=0.0, low_open=True)
+    grid = np.linspace(0.0, v_max, 801)
+    f = _abscissa_oscillatory(grid, params)
+    if f[0] >= 0:
+        raise ValueError("the uncontrolled airfoil is not stable at V = 0: no flutter speed")
+    above = np.nonzero(f >= 0)[0]
+    if above.size == 0:
+        raise ValueError(f"no flutter for V in [0, {v_max:g}] m/s; increase v_max")
+    k = above[0]
+    V_f = brentq(lambda v: _abscissa_oscillatory(v, params), grid[k - 1], grid[k], xtol=1e-13)
+    eigs = eigenvalues(V_f, params)
+    up = eigs[eigs.imag > 0]
+    return float(V_f), float(up[np.argmax(up.real)].imag)
+
+
+def divergence_speed(params=None):
+    """Divergence speed V_d: the lowest speed where det K(V) = 0 (a real root at 0).
+
+    ``det(K_s + V**2 K_1)`` is a quadratic in ``V**2`` (``K_1`` = K_aero at 1 m/s),
+    solved in closed form.
+
+    Returns
+    -------
+    float
+        V_d in m/s, or ``math.inf`` when the airfoil never diverges (as for
+        Table 1, where ``1/2 + a_bar < 0``).
+
+    Examples
+    --------
+    >>> divergence_speed()
+    inf
+    """
+    Ks = structural_matrices(params)[2]
+    K1 = aerodynamic_matrices(1.0, params)[2]
+    adj = np.array([[Ks[1, 1], -Ks[0, 1]], [-Ks[1, 0], Ks[0, 0]]])
+    coeffs = [np.linalg.det(K1), np.trace(adj @ K1), np.linalg.det(Ks)]
+    roots = np.roots(coeffs) if coeffs[0] != 0 or coeffs[1] != 0 else np.array([])
+    t = [r.real for r in np.atleast_1d(roots) if abs(r.imag) < 1e-12 * max(1, abs(r)) and r.real > 0]
+    return math.sqrt(min(t)) if t else math.inf
+
+
+def frequency_crossing(params=None, v_min=None, v_max=60.0, dv=0.05):
+    """Speed above V_f where the frequencies of modes I and II are equal (Sec. 2).
+
+    Parameters
+    ----------
+    params : AirfoilParameters, optional
+    v_min, v_max : float, optional
+        Speed interval searched, m/s; ``v_min`` defaults to the flutter speed.
+    dv : float, optional
+        Grid step used to bracket the crossing before Brent's refinement.
+
+    Returns
+    -------
+    V : float
+        Speed of equal frequencies, m/s (25.93 m/s for Table 1).
+    omega : float
+        The common angular frequency, rad/s (25.65 rad/s).
+
+    Raises
+    ------
+    ValueError
+        If the interval brackets no crossing.
+    """
+    if v_min is None:
+        v_min = flutter_speed(params)[0]
+    v_min = finite_scalar("v_min", v_min, low=0.0)
+    v_max = finite_scalar("v_max", v_max, low=v_min, low_open=True)
+    dv = finite_scalar("dv", dv, low=0.0, low_open=True)
+    grid = np.arange(v_min, v_max + dv / 2, dv)
+    br = mode_branches(grid, params)
+    d = br.lambda_I.imag - br.lambda_II.imag
+    change = np.nonzero(np.sign(d[1:]) != np.sign(d[:-1]))[0]
+    if change.size == 0:
+        raise ValueError(f"the frequencies of modes I and II do not cross for V in "
+                         f"[{v_min:g}, {v_max:g}] m/s")
+    k = change[0]
+    left = np.array([br.lambda_I[k], br.lambda_II[k]])
+
+    def gap(v):
+        lam = match_to(left, _upper(eigenvalues(v, params)))
+        return lam[0].imag - lam[1].imag
+
+    V = brentq(gap, grid[k], grid[k + 1], xtol=1e-13)
+    lam = match_to(left, _upper(eigenvalues(V, params)))
+    return float(V), float(lam.imag.mean())

@@ -1,0 +1,270 @@
+"""One function per reproduced result, returning rows shaped like the paper's table.
+
+Each function takes the parameters a notebook exposes (speed, weighting, airfoil)
+with the paper's values as defaults. :func:`reproduce` runs one and wraps it in a
+:class:`Result` that prints the table at the paper's precision, compares it with
+the published numbers (only in the paper's setting) and saves it.
+
+``reference=True`` recomputes the same rows with the independent methods of
+:mod:`airfoil_delay.reference`; the errata quote those values as "exact".
+"""
+import dataclasses
+import json
+import math
+
+import numpy as np
+
+from . import reference as ref
+from .lqr import LQR_CASES, design_lqr
+from .model import eigenvalues, flutter_speed, frequency_crossing
+from .parameters import AirfoilParameters
+from .paths import output_dir, relative
+from .published import load_table
+from .tracking import match_to
+
+__all__ = ["Result", "reproduce", "RESULTS", "ISSUE_OF"]
+
+PAPER_SPEEDS = tuple(range(25, 61))
+
+
+def _pair(z):
+    return [float(np.real(z)), float(abs(np.imag(z)))]
+
+
+def _airfoil(airfoil):
+    if airfoil is None or isinstance(airfoil, AirfoilParameters):
+        return airfoil or AirfoilParameters()
+    if isinstance(airfoil, dict):
+        return AirfoilParameters(**airfoil)
+    raise ValueError("airfoil must be None, a dict of Table 1 fields or an AirfoilParameters")
+
+
+def _lqr_row(V, weighting, params, reference):
+    d = design_lqr(V, weighting, params)
+    f, g = d.f, d.g
+    lam_u, lam_c = d.lambda_uncontrolled, d.lambda_controlled
+    if reference:
+        G = ref.lqr_gain_hamiltonian(d.A, d.B, d.Q, d.R)
+        f, g = G[:, 2:].T, G[:, :2].T
+        up = lambda z: z[z.imag > 0]  # noqa: E731 - the labels come from the library
+        lam_u = match_to(lam_u, up(ref.eigenvalues_quartic(V, params)))
+        lam_c = match_to(lam_c, up(ref.closed_loop_quartic(V, f, g, params)))
+    return {"V": V, "lambda12_uncontrolled": _pair(lam_u[0]), "lambda34_uncontrolled": _pair(lam_u[1]),
+            "lambda12_controlled": _pair(lam_c[0]), "lambda34_controlled": _pair(lam_c[1]),
+            "f": f.tolist(), "g": g.tolist()}
+
+
+def table1(airfoil=None, reference=False):
+    """Table 1: the airfoil parameters in use (with the derived x_alpha, I_alpha)."""
+    p = _airfoil(airfoil)
+    return [{k: v for k, v in p.as_dict().items()}]
+
+
+def table2(V=30.0, weighting=1, airfoil=None, reference=False):
+    """Table 2: uncontrolled and LQR poles, f and g at one speed (Eqs. 12-15)."""
+    return [_lqr_row(V, weighting, _airfoil(airfoil), reference)]
+
+
+def table4(speeds=PAPER_SPEEDS, weighting=1, airfoil=None, reference=False):
+    """Table 4: LQR gains f and g over speeds."""
+    p = _airfoil(airfoil)
+    return [{k: r[k] for k in ("V", "f", "g")}
+            for r in (_lqr_row(V, weighting, p, reference) for V in speeds)]
+
+
+def table5(speeds=PAPER_SPEEDS, weighting=1, airfoil=None, reference=False):
+    """Table 5: uncontrolled and LQR poles over speeds."""
+    p = _airfoil(airfoil)
+    return [{k: v for k, v in _lqr_row(V, weighting, p, reference).items() if k not in ("f", "g")}
+            for V in speeds]
+
+
+def table7(reference=False):
+    """Table 7: the four Bryson weightings (Eqs. 14-15) as Q and R diagonals."""
+    return [{"case": c, "y_max": [None if math.isinf(x) else x for x in w.y_max],
+             "Q_diag": w.Q.diagonal().tolist(), "R_diag": w.R.diagonal().tolist()}
+            for c, w in LQR_CASES.items()]
+
+
+def fig2(airfoil=None, reference=False):
+    """The numbers Sec. 2 quotes from Fig. 2: V = 0 modes, flutter and frequency crossing."""
+    p = _airfoil(airfoil)
+    lam0 = ref.eigenvalues_quartic(0.0, p) if reference else eigenvalues(0.0, p)
+    lam0 = lam0[lam0.imag > 0]
+    lam0 = lam0[np.argsort(lam0.imag)]  # mode I: the lower frequency
+    V_f, omega_f = flutter_speed(p)
+    V_x, omega_x = frequency_crossing(p)
+    if reference:  # refine on the quartic: Re = 0 for flutter, equal frequencies for the crossing
+        V_f, omega_f = _reference_flutter(p, V_f)
+        V_x, omega_x = _reference_crossing(p, V_x)
+    values = {"omega_I0": lam0[0].imag, "omega_II0": lam0[1].imag, "re_I0": lam0[0].real,
+              "re_II0": lam0[1].real, "V_f": V_f, "omega_f": omega_f, "V_cross": V_x,
+              "omega_cross": omega_x}
+    return [{"quantity": k, "value": float(v)} for k, v in values.items()]
+
+
+def _reference_flutter(p, guess):
+    from scipy.optimize import brentq
+
+    def abscissa(v):
+        r = ref.eigenvalues_quartic(v, p)
+        return r[r.imag > 0].real.max()
+
+    V = brentq(abscissa, guess - 0.5, guess + 0.5, xtol=1e-13)
+    r = ref.eigenvalues_quartic(V, p)
+    r = r[r.imag > 0]
+    return V, r[np.argmax(r.real)].imag
+
+
+def _reference_crossing(p, guess):
+    from scipy.optimize import brentq
+
+    def gap(v):  # above V_f the unstable mode I is the one of larger real part
+        r = ref.eigenvalues_quartic(v, p)
+        r = r[r.imag > 0]
+        r = r[np.argsort(-r.real)]
+        return r[0].imag - r[1].imag
+
+    V = brentq(gap, guess - 0.5, guess + 0.5, xtol=1e-13)
+    r = ref.eigenvalues_quartic(V, p)
+    return V, r[r.imag > 0].imag.mean()
+
+
+#: Result id -> (published table it is compared with, function, quantities of "text").
+RESULTS = {
+    "table1": ("table1", table1),
+    "fig2": ("text", fig2),
+    "table2": ("table2", table2),
+    "table4": ("table4", table4),
+    "table5": ("table5", table5),
+    "table7": ("table7", table7),
+}
+
+#: Results not reproduced yet, and the issue that will.
+ISSUE_OF = {"table3": 3, "fig3": 3, "fig5": 3, "table6": 3, "fig6": 3, "fig4": 4, "fig11": 4,
+            "fig7": 5, "fig8": 5, "table8": 5, "table9": 5, "fig9": 5, "fig10": 5, "fig12": 5,
+            "table10": 5, "table11": 5, "fig13": 5}
+
+
+def _round_sig(x, sig=10):
+    """Round floats for stable JSON (platform BLAS differences stay below 1e-10)."""
+    if isinstance(x, float):
+        return None if math.isinf(x) else float(f"{x:.{sig}g}")
+    if isinstance(x, list):
+        return [_round_sig(v, sig) for v in x]
+    if isinstance(x, dict):
+        return {k: _round_sig(v, sig) for k, v in x.items()}
+    return x
+
+
+@dataclasses.dataclass
+class Result:
+    """Computed rows of one result, with what is needed to compare and save them.
+
+    Attributes
+    ----------
+    id : str
+        ``"table2"``, ``"fig2"``, ...
+    table : str
+        The published table compared with (``"text"`` for quoted numbers).
+    rows : list of dict
+        Rows shaped like the published ones.
+    setting : dict
+        The parameters used.
+    paper_setting : bool
+        Whether they are the paper's (only then is the comparison meaningful).
+    """
+
+    id: str
+    table: str
+    rows: list
+    setting: dict
+    paper_setting: bool
+
+    def meta(self):
+        return load_table(self.table)
+
+    def checks(self):
+        """Comparison with the published numbers (see :mod:`airfoil_delay.regression`)."""
+        from .regression import compare_rows
+        if not self.paper_setting:
+            raise ValueError("the comparison with the paper needs the paper's setting; "
+                             f"this run used {self.setting}")
+        checks = compare_rows(self.table, self.rows)
+        if self.table == "text":  # only the quotes that belong to this result
+            mine = {f"quantity={r['quantity']} | value" for r in self.meta()["rows"]
+                    if r["result"] == self.id}
+            checks = [c for c in checks if c.key in mine]
+        return checks
+
+    def comparison(self, show="differences"):
+        """Text summary of :meth:`checks`: counts, then the numbers that differ."""
+        from .regression import format_checks
+        if not self.paper_setting:
+            return f"Setting {self.setting} differs from the paper's: no published numbers to compare."
+        return format_checks(self.checks(), show=show)
+
+    def save(self):
+        """Write ``<id>.json`` in data/computed (paper setting) or build/custom/; return its path."""
+        folder = output_dir("computed", self.paper_setting, {"id": self.id, **self.setting})
+        path = folder / f"{self.id}.json"
+        body = {"id": self.id, "table": self.table, "setting": _round_sig(self.setting),
+                "paper_setting": self.paper_setting, "rows": _round_sig(self.rows)}
+        path.write_text(json.dumps(body, indent=1) + "\n", encoding="utf-8")
+        return relative(path)
+
+
+def _defaults(func):
+    import inspect
+    return {k: v.default for k, v in inspect.signature(func).parameters.items()
+            if k != "reference"}
+
+
+def reproduce(result_id, reference=False, **setting):
+    """Compute one result; parameters not given take the paper's values.
+
+    Parameters
+    ----------
+    result_id : str
+        A key of :data:`RESULTS`.
+    reference : bool, optional
+        Use the independent methods of :mod:`airfoil_delay.reference`.
+    **setting
+        Parameters of the result's function (e.g. ``V``, ``weighting``,
+        ``airfoil`` as a dict of Table 1 fields to change).
+
+    Returns
+    -------
+    Result
+
+    Examples
+    --------
+    >>> r = reproduce("table2")
+    >>> r.paper_setting, r.rows[0]["f"][0]
+    (True, [16.910..., 7.943...])
+    """
+    if result_id not in RESULTS:
+        pending = f" (issue {ISSUE_OF[result_id]})" if result_id in ISSUE_OF else ""
+        raise ValueError(f"result {result_id!r} is not reproduced yet{pending}; "
+                         f"available: {', '.join(RESULTS)}")
+    table, func = RESULTS[result_id]
+    defaults = _defaults(func)
+    unknown = set(setting) - set(defaults)
+    if unknown:
+        raise ValueError(f"{result_id} takes {sorted(defaults)}, not {sorted(unknown)}")
+    full = {**defaults, **setting}
+    for k, v in full.items():
+        if isinstance(v, range):
+            full[k] = list(v)
+    paper = all(_same(full[k], defaults[k]) for k in defaults)
+    rows = func(reference=reference, **full)
+    return Result(result_id, table, rows, full, paper)
+
+
+def _same(a, b):
+    """Whether two parameter values are the same setting (airfoils compared resolved)."""
+    def norm(x):
+        if x is None or isinstance(x, (dict, AirfoilParameters)):
+            return _airfoil(x)
+        return list(x) if isinstance(x, (range, tuple, list)) else x
+    return norm(a) == norm(b)
