@@ -40,7 +40,7 @@ def bryson(maxima):
     x = np.asarray(maxima, dtype=float)
     if x.ndim != 1 or x.size == 0 or np.any(np.isnan(x)) or np.any(x <= 0):
         raise ValueError("Bryson maxima must be a 1-D array of values > 0 (math.inf for no weight)")
-    return np.diag(1.0 / x ** 2)
+    return np.diag((1.0 / x) ** 2)  # (1/x)^2 keeps 1/0.1^2 = 100 exact
 
 
 @dataclasses.dataclass(frozen=True)
@@ -150,7 +150,8 @@ def lqr_gain(A, B, Q, R):
     except Exception as err:  # slycot/scipy raise various types
         raise ValueError(f"the LQR Riccati equation has no stabilising solution: {err}") from None
     G = np.asarray(G, dtype=float)
-    if np.max(np.linalg.eigvals(A - B @ G).real) >= 0:
+    # A pole within round-off of the imaginary axis is not stabilised in any useful sense.
+    if np.max(np.linalg.eigvals(A - B @ G).real) >= -1e-8 * max(1.0, np.linalg.norm(A)):
         raise ValueError("the LQR gain does not stabilise the system: (Q, A) is not "
                          "detectable on the unstable modes; weight more states")
     return G

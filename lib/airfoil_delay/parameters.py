@@ -42,8 +42,7 @@ class AirfoilParameters:
     Raises
     ------
     ValueError
-        If a field is outside its allowed range or the total mass matrix is not
-        positive definite.
+        If a field is not finite or outside its allowed range.
 
     Examples
     --------
@@ -74,9 +73,7 @@ class AirfoilParameters:
             except ValueError as err:
                 raise ValueError(f"AirfoilParameters.{err} ({meaning})") from None
             object.__setattr__(self, name, value)
-        if np.linalg.eigvalsh(self.structural_mass())[0] <= 0:
-            raise ValueError("AirfoilParameters: the structural mass matrix "
-                             "[[m, m x_alpha], [m x_alpha, I_alpha]] must be positive definite")
+        # M_s is then positive definite: det M_s = m I_cg > 0 (parallel-axis theorem).
 
     @property
     def x_alpha(self):

@@ -11,7 +11,7 @@ import os
 from pathlib import Path
 
 __all__ = ["project_root", "published_dir", "computed_dir", "figures_dir", "errata_path",
-           "output_dir", "relative"]
+           "output_dir", "relative", "absolute"]
 
 
 def _is_root(path):
@@ -88,3 +88,8 @@ def relative(path):
         return Path(path).resolve().relative_to(project_root()).as_posix()
     except ValueError:
         return Path(path).name
+
+
+def absolute(relative_path):
+    """The absolute path of a path given relative to the project root."""
+    return project_root() / relative_path

@@ -40,9 +40,11 @@ def load_table(table_id):
 
 
 def row_label(meta, row):
-    """``"V=25"`` or ``"case=30+, order=3"``: the row's identity in keys."""
+    """``"V=25"``, ``"case=30+, order=3"`` or ``"V_f"``: the row's identity in keys."""
     def text(x):  # 30.0 and 30 are the same row
         return str(int(x)) if isinstance(x, float) and x.is_integer() else str(x)
+    if meta["row_key"] == ["quantity"]:  # quoted numbers are named by themselves
+        return text(row["quantity"])
     return ", ".join(f"{k}={text(row[k])}" for k in meta["row_key"])
 
 

@@ -196,9 +196,14 @@ def report():
                   "|---|---|---:|---:|---:|---|"]
         for c in bad:
             exact = c.erratum["exact"] if c.erratum else "-"
-            lines.append(f"| {c.table} | `{c.key}` | {_fmt(c.published, c.decimals)} | "
+            key = c.key.replace("|", "\\|")  # a bare '|' would split the Markdown cell
+            lines.append(f"| {c.table} | `{key}` | {_fmt(c.published, c.decimals)} | "
                          f"{c.computed:.{c.decimals + 3}f} | {exact} | {c.status} |")
-        lines += ["", "Evidence for each erratum is in `data/errata.json`."]
+        lines += ["", "## Evidence", ""]
+        for c in bad:
+            if c.erratum:
+                lines.append(f"- **{c.table}, `{c.key}`** ({c.erratum['exact_method']}): "
+                             f"{c.erratum['evidence']}")
     return "\n".join(lines) + "\n"
 
 

@@ -192,7 +192,7 @@ class Result:
                              f"this run used {self.setting}")
         checks = compare_rows(self.table, self.rows)
         if self.table == "text":  # only the quotes that belong to this result
-            mine = {f"quantity={r['quantity']} | value" for r in self.meta()["rows"]
+            mine = {f"{r['quantity']} | value" for r in self.meta()["rows"]
                     if r["result"] == self.id}
             checks = [c for c in checks if c.key in mine]
         return checks
@@ -203,6 +203,25 @@ class Result:
         if not self.paper_setting:
             return f"Setting {self.setting} differs from the paper's: no published numbers to compare."
         return format_checks(self.checks(), show=show)
+
+    def render(self, compare=None, columns=None):
+        """The rows in the paper's layout and precision; published rows beside them
+        in the paper's setting (see :func:`airfoil_delay.tables.render`)."""
+        from .tables import render
+        compare = self.paper_setting if compare is None else compare
+        rows = self.rows
+        if self.table == "text":  # quoted numbers: one line each
+            columns = columns or ["value"]
+            pub = {r["quantity"]: r for r in self.meta()["rows"]}
+            rows = [{**r, "decimals": pub[r["quantity"]]["decimals"]} for r in rows]
+        return render(self.table, rows, compare=compare and self.paper_setting, columns=columns)
+
+    def published(self):
+        """The published rows this result is compared with (quotes: ``{quantity: value}``)."""
+        rows = self.meta()["rows"]
+        if self.table == "text":
+            return {r["quantity"]: r["value"] for r in rows if r["result"] == self.id}
+        return rows
 
     def save(self):
         """Write ``<id>.json`` in data/computed (paper setting) or build/custom/; return its path."""

@@ -1,0 +1,46 @@
+# Executable companion to Sinou (2022). `make figures` and `make test` create the
+# environment (.venv, from environment.txt) themselves when it is missing or stale.
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+KERNEL := airfoil-delay
+STAMP  := $(VENV)/.installed
+NOTEBOOKS := $(sort $(wildcard notebooks/[0-9]*.ipynb))
+
+.PHONY: help venv figures update-notebooks test bench clean distclean
+
+help:
+	@echo "make figures          run every notebook headlessly: figures/, data/computed/"
+	@echo "make test             unit tests, regression of published numbers, nbval"
+	@echo "make bench            benchmarks (timings printed, never asserted)"
+	@echo "make update-notebooks refresh the stored notebook outputs that nbval compares"
+	@echo "make clean            remove what make figures makes; distclean also .venv"
+
+$(STAMP): environment.txt lib/pyproject.toml
+	@command -v $(PYTHON) >/dev/null || { echo "$(PYTHON) not found: install Python >= 3.10"; exit 1; }
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -r environment.txt
+	$(BIN)/python -m ipykernel install --sys-prefix --name $(KERNEL) --display-name "Python ($(KERNEL))"
+	@touch $@
+
+venv: $(STAMP)
+
+figures: $(STAMP)
+	MPLBACKEND=Agg $(BIN)/python tools/run_notebooks.py --out build/notebooks $(NOTEBOOKS)
+	$(BIN)/python -m airfoil_delay.regression
+
+update-notebooks: $(STAMP)
+	MPLBACKEND=Agg $(BIN)/python tools/run_notebooks.py --in-place $(NOTEBOOKS)
+
+test: $(STAMP)
+	MPLBACKEND=Agg $(BIN)/python -m pytest
+
+bench: $(STAMP)
+	$(BIN)/python benchmarks/run.py
+
+clean:
+	rm -rf build figures/*.png data/computed/*.json data/computed/reproduction.md
+
+distclean: clean
+	rm -rf $(VENV)

@@ -1,0 +1,43 @@
+"""Benchmarks of the companion (``make bench``): timings are printed, never asserted.
+
+Each figure is the best of several repeats, so that a busy machine inflates it less.
+"""
+import time
+
+import numpy as np
+
+from airfoil_delay import design_lqr, eigenvalues, flutter_speed, frequency_crossing
+from airfoil_delay.results import reproduce
+
+
+def best(func, repeat=5, number=1):
+    """Best time of ``repeat`` runs of ``number`` calls, per call, in seconds."""
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        for _ in range(number):
+            func()
+        times.append((time.perf_counter() - start) / number)
+    return min(times)
+
+
+def main():
+    rows = []
+    speeds = np.linspace(0, 60, 10_000)
+    t_vec = best(lambda: eigenvalues(speeds))
+    t_loop = best(lambda: [eigenvalues(v) for v in speeds[:1000]], repeat=3) * 10
+    rows.append(("eigenvalues at 10,000 speeds, vectorised", t_vec, f"loop: {t_loop:.3f} s"))
+    rows.append(("flutter speed V_f (root finding)", best(flutter_speed), ""))
+    rows.append(("frequency crossing (root finding)", best(frequency_crossing, repeat=3), ""))
+    rows.append(("one LQR design with pole association", best(lambda: design_lqr(30.0), number=5), ""))
+    rows.append(("Tables 4 + 5 (36 speeds, LQR)",
+                 best(lambda: reproduce("table5"), repeat=3), "the rows of both tables"))
+    width = max(len(r[0]) for r in rows)
+    print(f"{'benchmark':<{width}}  {'time':>10}")
+    for name, t, note in rows:
+        unit = f"{t * 1e3:8.2f} ms" if t < 1 else f"{t:8.2f} s "
+        print(f"{name:<{width}}  {unit}  {note}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,51 @@
+import json
+
+import pytest
+
+from airfoil_delay.paths import absolute, project_root
+from airfoil_delay.results import reproduce
+
+
+def test_paper_setting_detection():
+    assert reproduce("table2").paper_setting
+    assert reproduce("table2", V=30, airfoil={}).paper_setting
+    assert reproduce("table2", airfoil={"m": 2.049}).paper_setting  # same airfoil
+    assert not reproduce("table2", V=31.0).paper_setting
+    assert not reproduce("table4", speeds=[30, 31]).paper_setting
+    assert reproduce("table4", speeds=list(range(25, 61))).paper_setting
+
+
+def test_other_settings_do_not_touch_the_paper_outputs(tmp_path):
+    r = reproduce("table2", V=35.0, weighting=2)
+    with pytest.raises(ValueError, match="paper's setting"):
+        r.checks()
+    assert "differs from the paper's" in r.comparison()
+    path = r.save()
+    assert path.startswith("build/custom/") and path.endswith("table2.json")
+    body = json.loads(absolute(path).read_text())
+    assert body["setting"]["V"] == 35.0 and body["paper_setting"] is False
+
+
+def test_saved_rows_are_stable_and_relative():
+    path = reproduce("table2").save()
+    assert path == "data/computed/table2.json"
+    body = json.loads((project_root() / path).read_text())
+    assert body["rows"][0]["f"][1][1] == pytest.approx(4.92707, abs=1e-5)
+
+
+def test_bad_requests():
+    with pytest.raises(ValueError, match="not reproduced yet .issue 3"):
+        reproduce("table6")
+    with pytest.raises(ValueError, match="takes"):
+        reproduce("table2", speed=30)
+    with pytest.raises(ValueError, match="airfoil"):
+        reproduce("table2", airfoil=[1, 2])
+    with pytest.raises(ValueError, match="m must be > 0"):
+        reproduce("table2", airfoil={"m": -1})
+
+
+def test_render_prints_at_printed_precision():
+    text = reproduce("table2").render()
+    assert "[16.91 7.94 ; 7.94 4.93]" in text and "[16.91 7.94 ; 7.94 4.92]" in text
+    assert "4.9271" not in text
+    assert "paper" not in reproduce("table2", V=31.0).render()

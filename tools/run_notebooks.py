@@ -1,0 +1,61 @@
+"""Run the notebooks headlessly with papermill, in order, stopping at the first failure.
+
+    python tools/run_notebooks.py --out build/notebooks notebooks/*.ipynb   # make figures
+    python tools/run_notebooks.py --in-place notebooks/*.ipynb              # make update-notebooks
+
+``--out`` writes executed copies elsewhere, leaving the stored outputs that nbval
+compares against untouched. ``--in-place`` is the deliberate refresh of those
+stored outputs; it strips papermill's timing metadata so that a refresh changes
+only what the notebooks print.
+"""
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import nbformat
+import papermill as pm
+
+KERNEL = "airfoil-delay"
+
+
+def strip_run_metadata(path):
+    """Remove papermill's per-run metadata (timestamps, durations) from a notebook."""
+    nb = nbformat.read(path, as_version=4)
+    nb.metadata.pop("papermill", None)
+    for cell in nb.cells:
+        cell.metadata.pop("papermill", None)
+        cell.metadata.pop("execution", None)
+    nbformat.write(nb, path)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    where = parser.add_mutually_exclusive_group(required=True)
+    where.add_argument("--out", type=Path, help="folder for the executed copies")
+    where.add_argument("--in-place", action="store_true", help="refresh the stored outputs")
+    parser.add_argument("notebooks", nargs="+", type=Path)
+    args = parser.parse_args(argv)
+    if args.out:
+        args.out.mkdir(parents=True, exist_ok=True)
+    total = len(args.notebooks)
+    for i, nb in enumerate(args.notebooks, 1):
+        target = nb if args.in_place else args.out / nb.name
+        start = time.perf_counter()
+        print(f"[{i}/{total}] {nb} ...", end=" ", flush=True)
+        try:
+            pm.execute_notebook(str(nb), str(target), kernel_name=KERNEL, cwd=str(nb.parent),
+                                progress_bar=False, log_output=False)
+        except pm.PapermillExecutionError as err:
+            print("FAILED")
+            print(f"\n{nb} failed in cell [{err.exec_count}] (executed copy: {target}):\n"
+                  f"{err.ename}: {err.evalue}", file=sys.stderr)
+            return 1
+        if args.in_place:
+            strip_run_metadata(target)
+        print(f"ok ({time.perf_counter() - start:.1f} s)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
