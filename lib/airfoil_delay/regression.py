@@ -156,10 +156,8 @@ def _saved_checks(errata):
     folder = computed_dir()
     for path in sorted(folder.glob("*.json")):
         body = json.loads(path.read_text(encoding="utf-8"))
-        if body.get("paper_setting") and "table" in body:
-            rows = [{k: (math.inf if v is None and k != "y_max" else v) for k, v in r.items()}
-                    for r in body["rows"]]
-            by_table.setdefault(body["table"], []).extend(rows)
+        if body.get("paper_setting") and "table" in body:  # flatten() reads null as inf
+            by_table.setdefault(body["table"], []).extend(body["rows"])
     out = {}
     for t in table_ids():
         out[t] = compare_rows(t, by_table.get(t, []), errata)
