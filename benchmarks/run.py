@@ -7,7 +7,10 @@ import time
 import numpy as np
 
 from airfoil_delay import design_lqr, eigenvalues, flutter_speed, frequency_crossing
-from airfoil_delay.results import reproduce
+from airfoil_delay.delay import delay_margin_exact, frequency_sweep
+from airfoil_delay.hybrid import critical_delay_hybrid
+from airfoil_delay.results import _hybrid_row, reproduce
+from airfoil_delay.studies import lqr_delay_system
 
 
 def best(func, repeat=5, number=1):
@@ -32,6 +35,20 @@ def main():
     rows.append(("one LQR design with pole association", best(lambda: design_lqr(30.0), number=5), ""))
     rows.append(("Tables 4 + 5 (36 speeds, LQR)",
                  best(lambda: reproduce("table5"), repeat=3), "the rows of both tables"))
+    A0, A1 = lqr_delay_system(30.0)
+    rows.append(("exact delay margin (Chen-Gu-Nett pencil + Newton), per case",
+                 best(lambda: delay_margin_exact(A0, A1), number=20), "target <= 1 ms"))
+    rows.append(("frequency sweep, 4001 frequencies, crossings refined",
+                 best(lambda: frequency_sweep(A0, A1), repeat=3), ""))
+    rows.append(("hybrid predictor, orders 3-6 until eps is met, per case",
+                 best(lambda: critical_delay_hybrid(A0, A1), repeat=3), "target <= 100 ms"))
+
+    def table6():
+        _hybrid_row.cache_clear()
+        reproduce("table6")
+
+    rows.append(("Table 6 (36 speeds: LQR design + hybrid)", best(table6, repeat=2),
+                 "target <= 5 s"))
     width = max(len(r[0]) for r in rows)
     print(f"{'benchmark':<{width}}  {'time':>10}")
     for name, t, note in rows:

@@ -10,7 +10,7 @@ import pytest
 
 from airfoil_delay.published import flatten, load_table, published_numbers, table_ids
 from airfoil_delay.regression import FAILING, compare_rows, format_checks, load_errata, tolerance
-from airfoil_delay.results import ISSUE_OF, RESULTS, reproduce
+from airfoil_delay.results import ISSUE_OF, RESULTS, SAME_QUANTITY_REFERENCE, reproduce
 
 ERRATA = load_errata()
 
@@ -29,6 +29,8 @@ def test_published_numbers_match_or_are_errata(result):
 
 def test_library_agrees_with_the_independent_reference(result):
     """The 'exact' values of the errata come from here: both methods agree to 1e-9."""
+    if result.id not in SAME_QUANTITY_REFERENCE:
+        pytest.skip("its reference rows hold the true delay margin, not the same quantity")
     meta = load_table(result.table)
     ref = reproduce(result.id, reference=True)
     a, b = flatten(meta, result.rows), flatten(meta, ref.rows)
@@ -47,16 +49,21 @@ def test_each_erratum_is_consistent(key):
     assert number in published, f"erratum for a number the paper does not print: {key}"
     num = published[number]
     assert e["published"] == num.value
-    assert len(e["evidence"]) > 40
-    # The listed computed and exact values differ from the published one beyond rounding ...
-    assert abs(e["computed"] - num.value) > tolerance(num.decimals)
-    assert abs(e["exact"] - num.value) > tolerance(num.decimals)
-    # ... and the exact value is today's independent reference value.
+    assert len(e["evidence"]) > 40 and e["exact_method"]
+    # The listed computed value differs from the published one beyond rounding (or is
+    # null: the quantity does not exist) ...
+    assert e["computed"] is None or abs(e["computed"] - num.value) > tolerance(num.decimals)
     result_id = next((r for r, (t, _) in RESULTS.items() if t == table), None)
     if result_id is None:
         pytest.skip(f"{table} is not reproduced yet (issue {ISSUE_OF.get(table)})")
+    if e["exact"] is None:
+        assert e["exact_method"].startswith("none")
+        return
+    # ... and the exact value is today's independent reference value.
     ref = flatten(load_table(table), reproduce(result_id, reference=True).rows)
     assert ref[number][0] == pytest.approx(e["exact"], abs=tolerance(num.decimals + 4))
+    if result_id in SAME_QUANTITY_REFERENCE:  # an exact value of the same quantity
+        assert abs(e["exact"] - num.value) > tolerance(num.decimals)
 
 
 def test_every_published_table_is_reproduced_or_scheduled():
@@ -94,3 +101,13 @@ def test_pending_numbers_are_reported_not_failed():
     checks = compare_rows("table3", [])
     assert checks and all(c.status == "pending" for c in checks)
     assert np.isnan(checks[0].computed)
+
+
+def test_hybrid_prediction_is_close_to_the_exact_delay_margin():
+    """Table 6 reproduced: hybrid - exact within 1 % wherever Eq. (27) is met."""
+    hybrid = reproduce("table6").rows
+    exact = reproduce("table6", reference=True).rows
+    for h, x in zip(hybrid, exact):
+        assert h["criterion"] < 1e-2
+        assert abs(h["tau_c"] - x["tau_c"]) / x["tau_c"] < 1e-2, h["V"]
+        assert abs(h["omega_c"] - x["omega_c"]) / x["omega_c"] < 2e-3, h["V"]

@@ -100,3 +100,123 @@ def _fig2(branches, V_f, omega_f, published):
         ax_im.legend(loc="lower right")
     ax_re.legend(loc="lower left")
     return fig
+
+
+ORDER_COLOURS = {3: "tab:blue", 4: "tab:orange", 5: "tab:purple", 6: "tab:red", 7: "tab:brown"}
+
+
+def fig3(data, zoom=None, title=None):
+    """Fig. 3: frontier tau(omega), Taylor branches and predictions, (a) global, (b) zoom.
+
+    Parameters
+    ----------
+    data : studies.Fig3Data
+    zoom : ((tau_lo, tau_hi), (omega_lo, omega_hi)), optional
+        Window of panel (b); by default around the exact crossing.
+    """
+    with style():
+        fig, ((ax_a, ax_b),) = new_figure(ncols=2, width=8.0, height=4.2)
+        tx, wx = data.tau_exact, data.omega_exact
+        if zoom is None:
+            zoom = ((tx * 0.95, tx * 1.04), (wx * 0.96, wx * 1.04))
+        for ax in (ax_a, ax_b):
+            for p, (t, w) in data.taylor.items():
+                ax.plot(t, w, ".", ms=1.2, color=ORDER_COLOURS.get(p, "0.5"), label=f"Taylor order {p}")
+            ax.plot(_break_jumps(data.tau_frontier), data.omega, "-", lw=1.2, color="black",
+                    label=r"$\tau(\omega)$, frequency sweep")
+            taus_x = data.taus[::4][: data.exact.shape[0]]
+            for k in range(data.exact.shape[1]):
+                branch = data.exact[:, k]
+                if branch[0].imag > 0:
+                    ax.plot(taus_x, branch.imag, "-", lw=0.8, color="tab:green",
+                            label="exact primary roots" if k == 0 else None)
+            for p, r in data.predictions.items():
+                if r is not None:
+                    ax.plot(r.tau_c, r.omega_c, "+", ms=9, mew=1.5, color=ORDER_COLOURS.get(p, "0.5"))
+            ax.plot(tx, wx, "x", ms=7, color="black", label=r"exact $(\tau_c, \omega_c)$")
+            ax.plot(np.zeros_like(data.omega_0), data.omega_0, "o", mfc="none", color="black")
+            ax.set_xlabel(r"time delay $\tau$ (s)")
+            ax.set_ylabel(r"angular frequency $\omega$ (rad/s)")
+        ax_a.set_xlim(0, data.taus[-1])
+        ax_a.set_ylim(0, data.omega[-1])
+        ax_b.set_xlim(*zoom[0])
+        ax_b.set_ylim(*zoom[1])
+        ax_a.set_title("(a) global view" if title is None else f"(a) {title}")
+        ax_b.set_title(r"(b) zoom on the detection of $(\tau_c, \omega_c)$")
+        ax_a.plot([], [], "+", color="0.3", ms=8, label="hybrid prediction")
+        ax_a.plot([], [], "o", mfc="none", color="black", label=r"poles at $\tau = 0$")
+        fig.legend(*ax_a.get_legend_handles_labels(), loc="outside lower center", ncols=4,
+                   markerscale=2, fontsize=7)
+    return fig
+
+
+def _break_jumps(tau):
+    """Insert gaps where the frontier jumps (phase wrap-around), so no line joins them."""
+    tau = np.array(tau, dtype=float)
+    step = np.abs(np.diff(tau))
+    jumps = np.nonzero(step > 20 * np.median(step))[0]
+    tau[jumps] = np.nan
+    return tau
+
+
+def fig5(data, labels=("mode I", "mode II"), title=None):
+    """Fig. 5: the two primary eigenvalues in the complex plane as tau goes 0 -> tau_max."""
+    with style():
+        fig, ((ax,),) = new_figure(width=5.0, height=3.8)
+        for k, (name, marker) in enumerate(zip(labels, ("s", "o"))):
+            lam = data.taylor[:, k]
+            stable = lam.real < 0
+            ax.plot(lam.real[stable], lam.imag[stable], ".", ms=3, color=STABLE)
+            ax.plot(lam.real[~stable], lam.imag[~stable], ".", ms=3, color=UNSTABLE)
+            ax.plot(data.exact[:, k].real, data.exact[:, k].imag, "-", lw=0.8, color="black",
+                    label="exact roots of Eq. (24)" if k == 0 else None)
+            ax.plot(lam.real[0], lam.imag[0], marker, mfc="none", color="black", ms=7)
+            ax.plot(lam.real[-1], lam.imag[-1], marker, color="black", ms=5)
+            ax.annotate(name, (lam.real[0], lam.imag[0]), textcoords="offset points",
+                        xytext=(6, -10), fontsize=8)
+        ax.axvline(0.0, lw=0.8, color="0.2")
+        ax.plot([], [], ".", color=STABLE, label=f"Taylor order {data.order}, stable")
+        ax.plot([], [], ".", color=UNSTABLE, label=f"Taylor order {data.order}, unstable")
+        ax.set_xlabel(r"real part $\Re(\lambda)$ (1/s)")
+        ax.set_ylabel(r"imaginary part $\Im(\lambda)$ (rad/s)")
+        ax.set_title(title or fr"$\tau$ from 0 (open) to {data.taus[-1]:g} s (filled)")
+        ax.legend(loc="upper left", fontsize=7)
+    return fig
+
+
+CASE_COLOURS = {1: "tab:blue", 2: "tab:orange", 3: "tab:green", 4: "tab:purple"}
+
+
+def fig6(data):
+    """Fig. 6: (a) LQR poles over V for each weighting, (b) (tau_c, omega_c) over V."""
+    with style():
+        fig, ((ax_a, ax_b),) = new_figure(ncols=2, width=8.5, height=3.6)
+        for case in data.cases:
+            col = CASE_COLOURS.get(case, "0.5")
+            for k in range(2):
+                lam = data.poles[case][:, k]
+                ax_a.plot(lam.real, lam.imag, "+", ms=4, color=col, label=f"case {case}" if k == 0 else None)
+                for z, tag in ((lam[0], "I"), (lam[-1], "F")):
+                    ax_a.annotate(tag, (z.real, z.imag), fontsize=6, color=col,
+                                  textcoords="offset points", xytext=(2, 2))
+            h, x = data.hybrid[case], data.exact[case]
+            ax_b.plot(h[:, 0], h[:, 1], "+", ms=5, color=col, label=f"case {case}, hybrid")
+            ax_b.plot(x[:, 0], x[:, 1], "-", lw=0.8, color=col)
+            for row, tag in ((h[0], "I"), (h[-1], "F")):
+                ax_b.annotate(tag, (row[0], row[1]), fontsize=6, color=col,
+                              textcoords="offset points", xytext=(2, 2))
+        for k in range(2):
+            u = data.uncontrolled[:, k]
+            ax_a.plot(u.real, u.imag, "o", ms=3, mfc="none", color=UNSTABLE,
+                      label="uncontrolled" if k == 0 else None)
+        ax_a.axvline(0.0, lw=0.8, color="0.2")
+        ax_a.set_xlabel(r"real part (1/s)")
+        ax_a.set_ylabel(r"imaginary part (rad/s)")
+        ax_a.set_title(f"(a) poles, V = {data.speeds[0]:g}-{data.speeds[-1]:g} m/s")
+        ax_b.plot([], [], "-", color="0.3", lw=0.8, label="exact (lines)")
+        ax_b.set_xlabel(r"critical time delay $\tau_c$ (s)")
+        ax_b.set_ylabel(r"angular frequency $\omega_c$ (rad/s)")
+        ax_b.set_title(r"(b) $(\tau_c, \omega_c)$")
+        ax_a.legend(loc="upper left", fontsize=7)
+        ax_b.legend(loc="upper right", fontsize=7)
+    return fig

@@ -72,7 +72,8 @@ def flatten(meta, rows):
     ``meta`` is the table's transcription (for column kinds and precision);
     ``rows`` are published or computed rows with the same columns. Columns of
     kind ``index`` and ``text`` are not numbers to compare; a JSON ``null`` in a
-    vector stands for infinity (an unweighted Bryson maximum).
+    vector stands for infinity (an unweighted Bryson maximum), elsewhere for a
+    value that does not exist (nan).
     """
     out = {}
     for row in rows:
@@ -85,7 +86,9 @@ def flatten(meta, rows):
                 decimals = row.get("decimals", 0)
             for suffix, x in _entries(spec["kind"], row[col]):
                 key = f"{label} | {col}{suffix}" if label else f"{col}{suffix}"
-                out[key] = (math.inf if x is None else float(x), int(decimals))
+                if x is None:  # JSON null: an unweighted maximum (vector) or no value
+                    x = math.inf if spec["kind"] == "vector" else math.nan
+                out[key] = (float(x), int(decimals))
     return out
 
 

@@ -11,6 +11,8 @@ import dataclasses
 import json
 import math
 
+import numpy as np
+
 from .paths import computed_dir, errata_path, relative
 from .published import flatten, load_table, published_numbers, table_ids
 
@@ -19,6 +21,20 @@ __all__ = ["Check", "load_errata", "compare_rows", "format_checks", "FAILING", "
 
 #: Statuses that fail the regression test.
 FAILING = ("mismatch", "stale erratum", "drifted erratum")
+
+#: Columns compared for what the method uses them for, not at printed precision,
+#: because their printed values depend on the paper's frequency grid, which it does
+#: not give: re_minus and re_plus are real parts at the two grid samples bracketing
+#: the sign change (so only their signs, Eq. 26, are meaningful), and the criterion
+#: of Eq. (27) is evaluated at a grid sample. The paper itself prints different
+#: values for the same case (V = 30 m/s, order 6: criterion 0.00144 and
+#: re_minus -0.00131 in Table 3, 0.00143 and -0.00054 in Table 6).
+QUALITATIVE = {
+    "re_minus": ("sign", "negative, as Eq. (26) requires"),
+    "re_plus": ("sign", "positive, as Eq. (26) requires"),
+    "criterion": ("eps", "on the same side of eps = 1e-2 (Eq. 27)"),
+}
+EPS = 1e-2
 
 
 def tolerance(decimals):
@@ -41,6 +57,7 @@ class Check:
     decimals: int
     status: str
     erratum: dict = None
+    rule: str = "precision"
 
     @property
     def difference(self):
@@ -60,10 +77,29 @@ def load_errata():
     return out
 
 
-def _equal(a, b, decimals):
+def _rule(key):
+    column = key.rsplit(" | ", 1)[-1]
+    return QUALITATIVE.get(column, ("precision",))[0]
+
+
+def _equal(a, b, decimals, rule="precision"):
+    """Whether computed ``a`` agrees with published ``b`` under ``rule``."""
+    if math.isnan(a) or math.isnan(b):
+        return math.isnan(a) and math.isnan(b)
+    if rule == "sign":
+        return np.sign(a) == np.sign(b)
+    if rule == "eps":
+        return (a < EPS) == (b < EPS)
     if math.isinf(a) or math.isinf(b):
         return a == b
     return abs(a - b) <= tolerance(decimals)
+
+
+def _same_computed(c, listed, decimals):
+    """Whether today's computed value is the one an erratum lists (nan listed as null)."""
+    if listed is None:
+        return math.isnan(c)
+    return not math.isnan(c) and abs(c - listed) <= tolerance(decimals + 2)
 
 
 def compare_rows(table, rows, errata=None):
@@ -84,15 +120,16 @@ def compare_rows(table, rows, errata=None):
             checks.append(Check(table, key, num.value, math.nan, num.decimals, "pending", e))
             continue
         c = computed[key][0]
-        if _equal(c, num.value, num.decimals):
+        rule = _rule(key) if table != "text" else "precision"
+        if _equal(c, num.value, num.decimals, rule):
             status = "stale erratum" if e else "match"
         elif e is None:
             status = "mismatch"
-        elif abs(c - e["computed"]) <= tolerance(num.decimals + 2):
+        elif _same_computed(c, e["computed"], num.decimals):
             status = "erratum"
         else:
             status = "drifted erratum"
-        checks.append(Check(table, key, num.value, c, num.decimals, status, e))
+        checks.append(Check(table, key, num.value, c, num.decimals, status, e, rule))
     return checks
 
 
@@ -110,16 +147,19 @@ def format_checks(checks, show="differences"):
         counts[c.status] = counts.get(c.status, 0) + 1
     done = [c for c in checks if c.status != "pending"]
     agree = sum(c.status == "match" for c in done)
+    qual = sum(c.status == "match" and c.rule != "precision" for c in done)
     lines = [f"{agree} of {len(done)} published numbers match at printed precision"
+             + (f" ({qual} of them, grid-dependent, by sign or side of eps)" if qual else "")
              + "".join(f"; {n} {s}" for s, n in sorted(counts.items()) if s != "match")]
     listed = checks if show == "all" else [c for c in checks if c.status not in ("match", "pending")]
     if listed:
         width = max(len(c.key) for c in listed)
         lines.append(f"{'number':<{width}}  {'published':>10}  {'computed':>10}  {'difference':>11}  status")
         for c in listed:
-            diff = "-" if math.isnan(c.computed) else f"{c.difference:+.{c.decimals + 2}f}"
+            diff = "-" if math.isnan(c.difference) else f"{c.difference:+.{c.decimals + 2}f}"
+            tag = "" if c.rule == "precision" else f" ({c.rule})"
             lines.append(f"{c.key:<{width}}  {_fmt(c.published, c.decimals):>10}  "
-                         f"{_fmt(c.computed, c.decimals):>10}  {diff:>11}  {c.status}")
+                         f"{_fmt(c.computed, c.decimals):>10}  {diff:>11}  {c.status}{tag}")
     return "\n".join(lines)
 
 
@@ -196,7 +236,7 @@ def report():
             exact = c.erratum["exact"] if c.erratum else "-"
             key = c.key.replace("|", "\\|")  # a bare '|' would split the Markdown cell
             lines.append(f"| {c.table} | `{key}` | {_fmt(c.published, c.decimals)} | "
-                         f"{c.computed:.{c.decimals + 3}f} | {exact} | {c.status} |")
+                         f"{_fmt(c.computed, c.decimals + 3)} | {exact} | {c.status} |")
         lines += ["", "## Evidence", ""]
         for c in bad:
             if c.erratum:

@@ -9,12 +9,16 @@ the published numbers (only in the paper's setting) and saves it.
 :mod:`airfoil_delay.reference`; the errata quote those values as "exact".
 """
 import dataclasses
+import functools
 import json
 import math
+import sys
 
 import numpy as np
 
 from . import reference as ref
+from .delay import delay_margin_exact
+from .hybrid import critical_delay_hybrid
 from .lqr import LQR_CASES, design_lqr
 from .model import eigenvalues, flutter_speed, frequency_crossing
 from .parameters import AirfoilParameters
@@ -86,6 +90,48 @@ def table7(reference=False):
             for c, w in LQR_CASES.items()]
 
 
+@functools.lru_cache(maxsize=512)
+def _hybrid_row(V, weighting, params, order, eps, d_omega, reference):
+    """One LQR case of Tables 3 and 6: the hybrid prediction (or the exact margin)."""
+    d = design_lqr(V, weighting, params)
+    A0, A1 = d.A, -d.B @ d.G
+    if reference:  # the true delay margin: an independent value of tau_c and omega_c
+        tau_c, omega_c = delay_margin_exact(A0, A1)
+        return {"tau_c": tau_c, "omega_c": omega_c}
+    r = critical_delay_hybrid(A0, A1, order=order, eps=eps, d_omega=d_omega)
+    return {"order": r.order, "tau_c": r.tau_c, "omega_c": r.omega_c, "criterion": r.criterion,
+            "re_minus": r.re_minus, "re_plus": r.re_plus}
+
+
+def table3(V=30.0, weighting=1, airfoil=None, orders=(3, 4, 5, 6), eps=1e-2, d_omega=None,
+           reference=False):
+    """Table 3: the hybrid prediction for each Taylor order at one speed (Sec. 4.1)."""
+    p = _airfoil(airfoil)
+    return [{**_hybrid_row(float(V), weighting, p, int(k), eps, d_omega, reference), "order": int(k)}
+            for k in orders]
+
+
+def table6(speeds=PAPER_SPEEDS, weighting=1, airfoil=None, eps=1e-2, d_omega=None,
+           reference=False):
+    """Table 6: lowest order of 3..6 meeting eps, and its prediction, over speeds (Sec. 4.2)."""
+    p = _airfoil(airfoil)
+    rows = []
+    for V in progress(list(speeds), "Table 6"):
+        row = _hybrid_row(float(V), weighting, p, None, eps, d_omega, reference)
+        rows.append({"V": V, **row})
+    return rows
+
+
+def table6_quotes(speeds=PAPER_SPEEDS, weighting=1, airfoil=None, eps=1e-2, d_omega=None,
+                  reference=False):
+    """The numbers Sec. 4.2 quotes from Table 6 (smallest tau_c, omega_c at both ends)."""
+    rows = {r["V"]: r for r in table6(speeds, weighting, airfoil, eps, d_omega, reference)}
+    lo, hi = min(rows), max(rows)
+    return [{"quantity": "tau_c_V60", "value": rows[hi]["tau_c"]},
+            {"quantity": "omega_c_V25", "value": rows[lo]["omega_c"]},
+            {"quantity": "omega_c_V60", "value": rows[hi]["omega_c"]}]
+
+
 def fig2(airfoil=None, reference=False):
     """The numbers Sec. 2 quotes from Fig. 2: V = 0 modes, flutter and frequency crossing."""
     p = _airfoil(airfoil)
@@ -138,18 +184,36 @@ RESULTS = {
     "table4": ("table4", table4),
     "table5": ("table5", table5),
     "table7": ("table7", table7),
+    "table3": ("table3", table3),
+    "table6": ("table6", table6),
+    "table6_quotes": ("text", table6_quotes),
 }
 
+#: Results whose ``reference=True`` rows hold the same quantities, by other methods
+#: (for Tables 3 and 6 they hold the true delay margin instead of the prediction).
+SAME_QUANTITY_REFERENCE = ("table1", "fig2", "table2", "table4", "table5", "table7")
+
 #: Results not reproduced yet, and the issue that will.
-ISSUE_OF = {"table3": 3, "fig3": 3, "fig5": 3, "table6": 3, "fig6": 3, "fig4": 4, "fig11": 4,
+ISSUE_OF = {"fig3": 3, "fig5": 3, "fig6": 3, "fig4": 4, "fig11": 4,
             "fig7": 5, "fig8": 5, "table8": 5, "table9": 5, "fig9": 5, "fig10": 5, "fig12": 5,
             "table10": 5, "table11": 5, "fig13": 5}
+
+
+def progress(items, label, min_items=100):
+    """Iterate over ``items``; loops of ``min_items`` or more print ``label: k/N`` on
+    stderr at every tenth (deterministic text, so stored notebook outputs stay stable)."""
+    n = len(items)
+    marks = {max(1, round(n * i / 10)) for i in range(1, 11)} if n >= min_items else set()
+    for k, item in enumerate(items, 1):
+        yield item
+        if k in marks:
+            print(f"{label}: {k}/{n}", file=sys.stderr, flush=True)
 
 
 def _round_sig(x, sig=10):
     """Round floats for stable JSON (platform BLAS differences stay below 1e-10)."""
     if isinstance(x, float):
-        return None if math.isinf(x) else float(f"{x:.{sig}g}")
+        return None if not math.isfinite(x) else float(f"{x:.{sig}g}")
     if isinstance(x, list):
         return [_round_sig(v, sig) for v in x]
     if isinstance(x, dict):
@@ -193,7 +257,7 @@ class Result:
         checks = compare_rows(self.table, self.rows)
         if self.table == "text":  # only the quotes that belong to this result
             mine = {f"{r['quantity']} | value" for r in self.meta()["rows"]
-                    if r["result"] == self.id}
+                    if r["result"] == self.id.removesuffix("_quotes")}
             checks = [c for c in checks if c.key in mine]
         return checks
 
@@ -216,11 +280,21 @@ class Result:
             rows = [{**r, "decimals": pub[r["quantity"]]["decimals"]} for r in rows]
         return render(self.table, rows, compare=compare and self.paper_setting, columns=columns)
 
+    def versus_exact(self, columns=("tau_c", "omega_c")):
+        """The rows beside the independent reference (for Tables 3 and 6, the exact
+        delay margin), with the difference per row."""
+        from .tables import render_versus
+        ref = reproduce(self.id, reference=True, **self.setting)
+        return render_versus(self.table, self.rows, ref.rows, columns,
+                             names=("hybrid", "exact") if self.id not in SAME_QUANTITY_REFERENCE
+                             else ("library", "reference"))
+
     def published(self):
         """The published rows this result is compared with (quotes: ``{quantity: value}``)."""
         rows = self.meta()["rows"]
         if self.table == "text":
-            return {r["quantity"]: r["value"] for r in rows if r["result"] == self.id}
+            return {r["quantity"]: r["value"] for r in rows
+                    if r["result"] == self.id.removesuffix("_quotes")}
         return rows
 
     def save(self):

@@ -8,7 +8,7 @@ import math
 
 from .published import flatten, load_table, row_label
 
-__all__ = ["render", "cell"]
+__all__ = ["render", "render_versus", "cell"]
 
 LABELS = {"lambda12_uncontrolled": "λ1,2 uncontrolled", "lambda34_uncontrolled": "λ3,4 uncontrolled",
           "lambda12_controlled": "λ1,2 controlled", "lambda34_controlled": "λ3,4 controlled",
@@ -88,3 +88,29 @@ def render(table, rows, compare=True, columns=None):
     out = [fmt(head[0], head[2], "")]
     out += [fmt(label, cells, tag) for label, tag, cells in lines]
     return "\n".join(out)
+
+
+def render_versus(table, rows, reference_rows, columns=("tau_c", "omega_c"),
+                  names=("hybrid", "exact")):
+    """Rows side by side with reference rows (same row keys) and their difference.
+
+    Numbers at the published table's precision; differences at two digits more.
+    """
+    meta = load_table(table)
+    specs = meta["columns"]
+    ref = {row_label(meta, r): r for r in reference_rows}
+    head = ["row"]
+    for c in columns:
+        lab = LABELS.get(c, c)
+        head += [f"{lab} {names[0]}", f"{lab} {names[1]}", f"{names[0]} - {names[1]}"]
+    body = []
+    for r in rows:
+        label = row_label(meta, r)
+        line = [label]
+        for c in columns:
+            d = specs[c].get("decimals", 0)
+            a, b = r[c], ref[label][c]
+            line += [f"{a:.{d}f}", f"{b:.{d}f}", f"{a - b:+.{d + 2}f}"]
+        body.append(line)
+    widths = [max(len(x[i]) for x in [head] + body) for i in range(len(head))]
+    return "\n".join("  ".join(f"{x:>{w}}" for x, w in zip(line, widths)) for line in [head] + body)

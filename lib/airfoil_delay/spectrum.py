@@ -1,0 +1,124 @@
+"""Characteristic roots of the true delay equation, independent of the Taylor approximation.
+
+The rightmost roots of ``det(s I - A0 - A1 exp(-s tau)) = 0`` (Eq. 24) are
+approximated by the eigenvalues of a Chebyshev collocation of the infinitesimal
+generator of the delay equation (Breda, Maset and Vermiglio, SIAM J. Sci. Comput.
+27 (2005) 482-495), then polished by Newton's method on Eq. (24) itself, so that
+the values returned are exact roots to machine precision.
+"""
+import math
+
+import numpy as np
+
+from ._validation import finite_scalar
+from .delay import delay_system
+from .tracking import match_to
+
+__all__ = ["cheb", "dde_roots", "newton_root", "track_dde_roots"]
+
+
+def cheb(N):
+    """Chebyshev points ``x_j = cos(j pi / N)`` and differentiation matrix (Trefethen 2000)."""
+    if N == 0:
+        return np.array([1.0]), np.zeros((1, 1))
+    x = np.cos(np.pi * np.arange(N + 1) / N)
+    c = np.ones(N + 1)
+    c[0] = c[-1] = 2.0
+    c *= (-1.0) ** np.arange(N + 1)
+    X = x[:, None] - x[None, :]
+    D = np.outer(c, 1.0 / c) / (X + np.eye(N + 1))
+    D -= np.diag(D.sum(axis=1))
+    return x, D
+
+
+def newton_root(A0, A1, tau, s, max_iter=30):
+    """Polish a characteristic root ``s`` of Eq. (24) by Newton's method on the determinant."""
+    n = A0.shape[0]
+    s = complex(s)
+    for _ in range(max_iter):
+        e = np.exp(-s * tau)
+        M = s * np.eye(n) - A0 - A1 * e
+        dM = np.eye(n) + tau * A1 * e
+        f = np.linalg.det(M)
+        df = 0j
+        for j in range(n):  # d det M = sum_j det(M with column j from dM)
+            Mj = M.copy()
+            Mj[:, j] = dM[:, j]
+            df += np.linalg.det(Mj)
+        if df == 0:
+            break
+        step = f / df
+        s -= step
+        if abs(step) <= 1e-14 * max(1.0, abs(s)):
+            break
+    return s
+
+
+def dde_roots(A0, A1, tau, n_roots=None, N=24, polish=True):
+    """Rightmost characteristic roots of ``y' = A0 y + A1 y(t - tau)``.
+
+    Parameters
+    ----------
+    A0, A1 : (n, n) array_like
+    tau : float
+        Delay, s (>= 0).
+    n_roots : int, optional
+        How many roots to return (default ``n``, the primary count).
+    N : int, optional
+        Collocation degree; the rightmost roots converge spectrally in N.
+    polish : bool, optional
+        Newton-polish each returned root on Eq. (24).
+
+    Returns
+    -------
+    ndarray
+        ``n_roots`` roots, by decreasing real part.
+
+    Examples
+    --------
+    >>> r = dde_roots([[0.0]], [[-1.0]], math.pi / 2, n_roots=2)  # x' = -x(t - pi/2)
+    >>> np.round(r.imag, 10).tolist(), bool(np.all(np.abs(r.real) < 1e-12))  # +-1j
+    ([1.0, -1.0], True)
+    """
+    A0, A1 = delay_system(A0, A1, require_stable=False)
+    tau = finite_scalar("tau", tau, low=0.0)
+    n = A0.shape[0]
+    n_roots = n if n_roots is None else int(n_roots)
+    if tau == 0:
+        roots = np.linalg.eigvals(A0 + A1)
+    else:
+        x, D = cheb(N)
+        D = D * (2.0 / tau)  # theta = tau (x - 1) / 2 in [-tau, 0]
+        G = np.kron(D, np.eye(n))
+        G[:n, :] = 0.0
+        G[:n, :n] = A0
+        G[:n, -n:] = A1
+        roots = np.linalg.eigvals(G)
+    roots = roots[np.argsort(-roots.real)][:n_roots]
+    if polish and tau > 0:
+        roots = np.array([newton_root(A0, A1, tau, s) for s in roots])
+        roots = roots[np.argsort(-roots.real)]
+    return roots
+
+
+def track_dde_roots(A0, A1, taus, N=24):
+    """Follow the n primary roots of Eq. (24) from the poles of ``A0 + A1`` as tau grows.
+
+    Returns
+    -------
+    (len(taus), n) complex ndarray
+        Column k starts at the k-th pole of ``A0 + A1`` at ``taus[0] = 0``.
+    """
+    A0, A1 = delay_system(A0, A1)
+    taus = np.asarray(taus, dtype=float)
+    if taus.ndim != 1 or taus[0] != 0 or np.any(np.diff(taus) <= 0):
+        raise ValueError("taus must be increasing delays starting at 0")
+    n = A0.shape[0]
+    out = np.empty((taus.size, n), dtype=complex)
+    out[0] = np.linalg.eigvals(A0 + A1)
+    for k in range(1, taus.size):
+        guess = 2 * out[k - 1] - out[k - 2] if k >= 2 else out[k - 1]
+        cand = dde_roots(A0, A1, taus[k], n_roots=3 * n, N=N, polish=False)
+        out[k] = [newton_root(A0, A1, taus[k], s) for s in match_to(guess, cand)]
+    return out
+

@@ -1,0 +1,139 @@
+"""The computations behind the paper's figures, returned as plain arrays.
+
+Each function gathers what one figure draws, so that notebooks only call it and
+plot; :mod:`airfoil_delay.figures` draws the result.
+"""
+import dataclasses
+import math
+
+import numpy as np
+
+from .delay import delay_margin_exact, frontier
+from .hybrid import critical_delay_hybrid
+from .lqr import design_lqr
+from .spectrum import track_dde_roots
+from .taylor import taylor_eigenvalues, track_primary
+
+__all__ = ["lqr_delay_system", "Fig3Data", "fig3_data", "Fig5Data", "fig5_data", "Fig6Data",
+           "fig6_data"]
+
+
+def lqr_delay_system(V, weighting=1, params=None):
+    """``(A0, A1)`` of the LQR-controlled airfoil with delay: ``A0 = A``, ``A1 = -B G``."""
+    d = design_lqr(V, weighting, params)
+    return d.A, -d.B @ d.G
+
+
+@dataclasses.dataclass(frozen=True)
+class Fig3Data:
+    """Frontier, Taylor branches and exact primary branches in the (tau, omega) plane.
+
+    ``taylor[p]`` is ``(tau, omega)`` of every finite Taylor eigenvalue of positive
+    imaginary part on the delay grid (points, as branches cross); ``exact`` the
+    imaginary parts of the primary roots of Eq. (24) on the same grid;
+    ``predictions[p]`` the hybrid prediction of order p (None where there is none).
+    """
+
+    omega: np.ndarray
+    tau_frontier: np.ndarray
+    taus: np.ndarray
+    taylor: dict
+    exact: np.ndarray
+    predictions: dict
+    omega_0: np.ndarray
+    tau_exact: float
+    omega_exact: float
+
+
+def fig3_data(A0, A1, orders=(3, 5, 6), tau_max=0.04, omega_max=100.0, n_tau=401, n_omega=4000):
+    """Data of Fig. 3 (and Fig. 9) for one delayed system."""
+    omega = np.linspace(omega_max / n_omega, omega_max, n_omega)
+    tau_f, _ = frontier(A0, A1, omega)
+    taus = np.linspace(0.0, tau_max, n_tau)
+    taylor, predictions = {}, {}
+    for p in orders:
+        lam = taylor_eigenvalues(A0, A1, taus, p)
+        t = np.broadcast_to(taus[:, None], lam.shape)
+        keep = np.isfinite(lam) & (lam.imag > 0) & (lam.imag < omega_max)
+        taylor[p] = (t[keep], lam.imag[keep])
+        try:
+            predictions[p] = critical_delay_hybrid(A0, A1, order=p)
+        except ValueError:
+            predictions[p] = None
+    exact = track_dde_roots(A0, A1, taus[::4])
+    tau_x, omega_x = delay_margin_exact(A0, A1)
+    w0 = np.linalg.eigvals(A0 + A1)
+    return Fig3Data(omega, tau_f, taus, taylor, exact, predictions, np.sort(w0.imag[w0.imag > 0]),
+                    tau_x, omega_x)
+
+
+@dataclasses.dataclass(frozen=True)
+class Fig5Data:
+    """The primary eigenvalues versus tau: Taylor (order p) and exact.
+
+    ``taylor`` and ``exact`` are (N, 2) arrays of the eigenvalues of positive
+    imaginary part of modes I and II (mode I: the one that becomes unstable).
+    """
+
+    taus: np.ndarray
+    order: int
+    taylor: np.ndarray
+    exact: np.ndarray
+    tau_exact: float
+
+
+def _upper_modes(path):
+    """The two branches of positive imaginary part; mode I (column 0) ends rightmost."""
+    up = path[:, path[0].imag > 0]
+    return up[:, np.argsort(-up[-1].real)]
+
+
+def fig5_data(A0, A1, order=6, tau_max=0.04, n_tau=201):
+    """Data of Fig. 5 (and Fig. 10) for one delayed system."""
+    taus = np.linspace(0.0, tau_max, n_tau)
+    taylor = _upper_modes(track_primary(A0, A1, taus, order))
+    exact = track_dde_roots(A0, A1, taus)
+    exact = exact[:, exact[0].imag > 0]
+    # Label the exact branches like the Taylor ones (same start points).
+    order_x = [int(np.argmin(np.abs(exact[0] - t))) for t in taylor[0]]
+    return Fig5Data(taus, order, taylor, exact[:, order_x], delay_margin_exact(A0, A1)[0])
+
+
+@dataclasses.dataclass(frozen=True)
+class Fig6Data:
+    """Poles and critical delays over the speed for several LQR weightings.
+
+    For each case: ``poles[case]`` (N, 2) controlled poles [lambda_1, lambda_3]
+    (positive imaginary part); ``hybrid[case]`` and ``exact[case]`` (N, 2) arrays
+    of (tau_c, omega_c); ``uncontrolled`` (N, 2) the uncontrolled poles.
+    """
+
+    speeds: np.ndarray
+    cases: tuple
+    poles: dict
+    uncontrolled: np.ndarray
+    hybrid: dict
+    exact: dict
+
+
+def fig6_data(cases=(1, 2, 3, 4), speeds=tuple(range(25, 61)), params=None):
+    """Data of Fig. 6: the four Table 7 weightings over V = 25..60 m/s."""
+    speeds = np.asarray(speeds, dtype=float)
+    poles, hybrid, exact = {}, {}, {}
+    uncontrolled = None
+    for case in cases:
+        P, H, X, U = [], [], [], []
+        for V in speeds:
+            d = design_lqr(V, case, params)
+            A0, A1 = d.A, -d.B @ d.G
+            P.append(d.lambda_controlled)
+            U.append(d.lambda_uncontrolled)
+            try:
+                r = critical_delay_hybrid(A0, A1)
+                H.append((r.tau_c, r.omega_c))
+            except ValueError:
+                H.append((math.nan, math.nan))
+            X.append(delay_margin_exact(A0, A1))
+        poles[case], hybrid[case], exact[case] = np.array(P), np.array(H), np.array(X)
+        uncontrolled = np.array(U)
+    return Fig6Data(speeds, tuple(cases), poles, uncontrolled, hybrid, exact)

@@ -1,0 +1,224 @@
+"""Delay margin, Taylor expansion, hybrid predictor and exact roots (Sec. 3.2)."""
+import math
+
+import numpy as np
+import pytest
+import scipy.linalg
+
+from airfoil_delay import design_lqr, join_gain, state_space, system_matrices
+from airfoil_delay.delay import delay_margin_exact, frequency_sweep, frontier
+from airfoil_delay.hybrid import critical_delay_hybrid
+from airfoil_delay.published import load_table
+from airfoil_delay.spectrum import dde_roots, track_dde_roots
+from airfoil_delay.taylor import (paper_pencil, taylor_coefficients, taylor_critical_delay,
+                                  taylor_eigenvalues, track_primary)
+from airfoil_delay.tracking import match_to
+
+
+def lqr_system(V):
+    d = design_lqr(V)
+    return d.A, -d.B @ d.G
+
+
+def placement_systems():
+    A, B = state_space(30.0)
+    return [(A, -B @ join_gain(r["f"], r["g"])) for r in load_table("table8")["rows"]]
+
+
+@pytest.mark.parametrize("a", [1.0, 2.5])
+def test_scalar_known_answer(a):
+    # x' = -a x(t - tau): tau_c = pi / (2a), omega_c = a
+    tau, omega = delay_margin_exact([[0.0]], [[-a]])
+    assert tau == pytest.approx(math.pi / (2 * a), rel=1e-13)
+    assert omega == pytest.approx(a, rel=1e-13)
+    s = frequency_sweep([[0.0]], [[-a]], 0.1 * a, 10 * a)
+    assert s.tau_c == pytest.approx(math.pi / (2 * a), rel=1e-12)
+
+
+def test_second_known_answer():
+    # x' = -x - 2 x(t - tau): tau_c = 2 pi / (3 sqrt 3), omega_c = sqrt 3
+    tau, omega = delay_margin_exact([[-1.0]], [[-2.0]])
+    assert tau == pytest.approx(2 * math.pi / (3 * math.sqrt(3)), rel=1e-13)
+    assert omega == pytest.approx(math.sqrt(3), rel=1e-13)
+
+
+def test_block_diagonal_takes_the_smaller_margin():
+    A0 = np.diag([0.0, -1.0])
+    A1 = np.diag([-1.0, -2.0])
+    tau, omega = delay_margin_exact(A0, A1)
+    assert tau == pytest.approx(2 * math.pi / (3 * math.sqrt(3)), rel=1e-12)  # 1.209 < pi/2
+    assert omega == pytest.approx(math.sqrt(3), rel=1e-12)
+
+
+def test_stable_for_every_delay():
+    # x' = -3x - x(t - tau): |A1| < |A0|, delay-independent stability
+    assert delay_margin_exact([[-3.0]], [[-1.0]]) == (math.inf, pytest.approx(math.nan, nan_ok=True))
+    s = frequency_sweep([[-3.0]], [[-1.0]], 0.01, 100.0)
+    assert s.stable_for_all_delays and math.isinf(s.tau_c) and math.isnan(s.omega_c)
+    with pytest.raises(ValueError, match="stable for every delay"):
+        critical_delay_hybrid([[-3.0]], [[-1.0]])
+
+
+@pytest.mark.parametrize("case", range(8))
+def test_exact_and_fine_sweep_agree(case):
+    systems = [lqr_system(V) for V in (25.0, 30.0, 40.0, 50.0, 60.0)] + placement_systems()
+    systems.append(lqr_system(35.0))
+    A0, A1 = systems[case]
+    tau, omega = delay_margin_exact(A0, A1)
+    s = frequency_sweep(A0, A1, 0.5, 200.0, n_omega=20001)
+    assert s.tau_c == pytest.approx(tau, rel=1e-8)
+    assert s.omega_c == pytest.approx(omega, rel=1e-8)
+    # An imaginary-axis root of Eq. (24) at the margin, to machine precision.
+    M = 1j * omega * np.eye(4) - A0 - A1 * np.exp(-1j * omega * tau)
+    assert np.linalg.svd(M, compute_uv=False)[-1] < 1e-10 * np.linalg.norm(M)
+
+
+def test_table8_groups_have_their_margins():
+    (A0p, A1p), (A0m, A1m) = placement_systems()
+    assert round(delay_margin_exact(A0p, A1p)[0], 4) == 0.0174  # 30+
+    assert round(delay_margin_exact(A0m, A1m)[0], 4) == 0.0075  # 30-
+
+
+def test_sweep_independent_of_state_order():
+    A0, A1 = lqr_system(30.0)
+    P = np.eye(4)[[2, 0, 3, 1]]
+    s1 = frequency_sweep(A0, A1, 1.0, 100.0)
+    s2 = frequency_sweep(P @ A0 @ P.T, P @ A1 @ P.T, 1.0, 100.0)
+    np.testing.assert_allclose(s1.crossings, s2.crossings, rtol=1e-10)
+    np.testing.assert_allclose(s1.tau, s2.tau, rtol=1e-9)
+
+
+def test_frontier_passes_through_the_crossing():
+    A0, A1 = lqr_system(30.0)
+    tau, omega = delay_margin_exact(A0, A1)
+    t, mu = frontier(A0, A1, np.array([omega]))
+    assert t[0] == pytest.approx(tau, rel=1e-10)
+    assert np.abs(mu[0]).max() == pytest.approx(1.0, rel=1e-10)
+
+
+def test_sweep_bad_input():
+    A0, A1 = lqr_system(30.0)
+    with pytest.raises(ValueError, match="omega_max must be > omega_min"):
+        frequency_sweep(A0, A1, 50.0, 10.0)
+    with pytest.raises(ValueError, match="omega_min must be > 0"):
+        frequency_sweep(A0, A1, 0.0, 10.0)
+    with pytest.raises(ValueError, match="brackets no crossing"):
+        frequency_sweep(A0, A1, 25.0, 27.0)  # |mu| > 1 throughout, no crossing inside
+    with pytest.raises(ValueError, match="stable at tau = 0"):
+        frequency_sweep(state_space(30.0)[0], np.zeros((4, 4)), 1.0, 10.0)
+    with pytest.raises(ValueError, match="A1 must be 4x4"):
+        delay_margin_exact(A0, A1[:3, :3])
+    with pytest.raises(ValueError, match="A0 must be square"):
+        delay_margin_exact(A0[:3], A1)
+    with pytest.raises(ValueError, match="finite"):
+        delay_margin_exact(A0 * np.nan, A1)
+    with pytest.raises(ValueError, match="n_omega"):
+        frequency_sweep(A0, A1, 1.0, 10.0, n_omega=2)
+
+
+@pytest.mark.parametrize("p", range(1, 7))
+def test_paper_pencil_matches_the_state_space_expansion(p):
+    """Box I derived from Eq. (18): same finite eigenvalues as the state-space form."""
+    d = design_lqr(30.0)
+    M, C, K = system_matrices(30.0)
+    P, Q = paper_pencil(M, C, K, M, d.f, d.g, 0.02, p)
+    assert P.shape == (2 * (p + 1), 2 * (p + 1))
+    paper = scipy.linalg.eigvals(P, Q)
+    paper = paper[np.isfinite(paper)]
+    A0, A1 = d.A, -d.B @ d.G
+    ours = taylor_eigenvalues(A0, A1, 0.02, p)
+    assert ours.size == paper.size == 2 * (p + 1)
+    # Primaries agree closely; far secondaries are ill-conditioned in the paper's form ...
+    primary = np.argsort(np.abs(ours))[:4]
+    np.testing.assert_allclose(match_to(ours, paper)[primary], ours[primary], rtol=1e-6)
+    np.testing.assert_allclose(match_to(ours, paper), ours, rtol=1e-3)
+    # ... where the reversed companion stays backward stable (relative residual ~ eps).
+    D = taylor_coefficients(A0, A1, 0.02, p)
+    for lam in ours:
+        P_lam = sum(D[k] * lam ** k for k in range(p + 1))
+        scale = sum(np.linalg.norm(D[k], 2) * abs(lam) ** k for k in range(p + 1))
+        assert np.linalg.svd(P_lam, compute_uv=False)[-1] / scale < 1e-13
+
+
+def test_taylor_scalar_closed_form_and_limits():
+    # x' = -x(t - tau), p = 1: (1 - tau) s + 1 = 0
+    assert taylor_eigenvalues([[0.0]], [[-1.0]], 0.25, 1)[0] == pytest.approx(-1 / 0.75)
+    A0, A1 = lqr_system(30.0)
+    lam = taylor_eigenvalues(A0, A1, np.array([0.0, 0.01]), 4)
+    assert lam.shape == (2, 4 + 3 * 2)
+    np.testing.assert_allclose(np.sort_complex(lam[0, :4]), np.sort_complex(np.linalg.eigvals(A0 + A1)))
+    assert np.all(np.isinf(lam[0, 4:]))
+
+
+def test_taylor_converges_to_the_exact_root():
+    A0, A1 = lqr_system(30.0)
+    tau, omega = delay_margin_exact(A0, A1)
+    errors = []
+    for p in (2, 4, 6, 8):
+        lam = taylor_eigenvalues(A0, A1, tau, p)
+        errors.append(np.min(np.abs(lam - 1j * omega)))
+    assert errors == sorted(errors, reverse=True) and errors[-1] < 0.05
+
+
+def test_taylor_bad_input():
+    A0, A1 = lqr_system(30.0)
+    with pytest.raises(ValueError, match="tau .*>= 0"):
+        taylor_eigenvalues(A0, A1, -0.01, 3)
+    for bad in (0, -1, 2.5, True):
+        with pytest.raises(ValueError, match="order"):
+            taylor_eigenvalues(A0, A1, 0.01, bad)
+    with pytest.raises(ValueError, match="increasing"):
+        track_primary(A0, A1, [0.01, 0.02], 3)
+
+
+def test_primary_tracking_starts_at_the_delay_free_poles():
+    A0, A1 = lqr_system(30.0)
+    path = track_primary(A0, A1, np.linspace(0, 0.04, 201), 6)
+    np.testing.assert_allclose(path[0], np.linalg.eigvals(A0 + A1))
+    tau6, lam6 = taylor_critical_delay(A0, A1, 6, 0.05)
+    assert tau6 == pytest.approx(0.0279655, abs=1e-7) and lam6.imag == pytest.approx(38.7654, abs=1e-4)
+
+
+def test_hybrid_at_30_ms():
+    A0, A1 = lqr_system(30.0)
+    tau, omega = delay_margin_exact(A0, A1)
+    r = critical_delay_hybrid(A0, A1)
+    assert r.order == 6 and r.meets_eps and r.on_frontier
+    assert r.re_minus < 0 < r.re_plus
+    assert abs(r.tau_c - tau) / tau < 1e-3 and abs(r.omega_c - omega) / omega < 1e-3
+    assert all(c.primary for c in r.candidates[6])
+    local_max = frontier(A0, A1, np.linspace(35.0, 45.0, 2001))[0].max()
+    for p in (4, 5):  # the frontier's local maximum is below these orders' crossings
+        q = critical_delay_hybrid(A0, A1, order=p)
+        assert not q.on_frontier and math.isnan(q.criterion) and not q.meets_eps
+        assert q.tau_c > local_max
+    assert critical_delay_hybrid(A0, A1, eps=0.1).order == 3
+
+
+def test_hybrid_bad_input():
+    A0, A1 = lqr_system(30.0)
+    with pytest.raises(ValueError, match="eps must be > 0"):
+        critical_delay_hybrid(A0, A1, eps=0.0)
+    with pytest.raises(ValueError, match="order"):
+        critical_delay_hybrid(A0, A1, order=0)
+    with pytest.raises(ValueError, match="omega_max must be > omega_min"):
+        critical_delay_hybrid(A0, A1, omega_min=40.0, omega_max=30.0)
+    with pytest.raises(ValueError, match="stable at tau = 0"):
+        critical_delay_hybrid(state_space(30.0)[0], np.zeros((4, 4)))
+
+
+def test_exact_roots_lambert_w():
+    # s + exp(-s) = 0 (x' = -x(t - 1)): rightmost pair -0.318132 +- 1.337236i
+    r = dde_roots([[0.0]], [[-1.0]], 1.0, n_roots=2)
+    assert r[0].real == pytest.approx(-0.3181315052, abs=1e-9)
+    assert abs(r[0].imag) == pytest.approx(1.3372357014, abs=1e-9)
+
+
+def test_exact_primary_branch_crosses_at_the_margin():
+    A0, A1 = lqr_system(30.0)
+    tau, omega = delay_margin_exact(A0, A1)
+    roots = dde_roots(A0, A1, tau)
+    assert abs(roots[0].real) < 1e-9 and abs(abs(roots[0].imag) - omega) < 1e-8
+    path = track_dde_roots(A0, A1, np.linspace(0, 0.02, 41))
+    taylor = track_primary(A0, A1, np.linspace(0, 0.02, 41), 6)
+    np.testing.assert_allclose(path[-1], taylor[-1], atol=5e-2)
