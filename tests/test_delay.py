@@ -73,6 +73,15 @@ def test_exact_and_fine_sweep_agree(case):
     assert np.linalg.svd(M, compute_uv=False)[-1] < 1e-10 * np.linalg.norm(M)
 
 
+def test_exact_and_sweep_agree_on_every_table6_case():
+    for V in range(25, 61):
+        A0, A1 = lqr_system(float(V))
+        tau, omega = delay_margin_exact(A0, A1)
+        s = frequency_sweep(A0, A1)
+        assert s.tau_c == pytest.approx(tau, rel=1e-8), V
+        assert s.omega_c == pytest.approx(omega, rel=1e-8), V
+
+
 def test_table8_groups_have_their_margins():
     (A0p, A1p), (A0m, A1m) = placement_systems()
     assert round(delay_margin_exact(A0p, A1p)[0], 4) == 0.0174  # 30+
