@@ -49,6 +49,13 @@ def main():
 
     rows.append(("Table 6 (36 speeds: LQR design + hybrid)", best(table6, repeat=2),
                  "target <= 5 s"))
+    from airfoil_delay.simulation import simulate
+    tau = 1.01 * delay_margin_exact(A0, A1)[0]
+    rows.append(("2 s response at tau_c (1 + chi), method of steps + DOP853",
+                 best(lambda: simulate(A0, A1, tau, 2.0), repeat=3), "target <= 1 s"))
+    coarse, fine = simulate(A0, A1, tau, 2.0), simulate(A0, A1, tau, 2.0, rtol=1e-11, atol=1e-15)
+    err = np.abs(coarse.y - fine.y).max() / np.abs(fine.y).max()
+    rows.append(("  its error against a run at 10x finer tolerance", 0.0, f"relative {err:.1e}"))
     width = max(len(r[0]) for r in rows)
     print(f"{'benchmark':<{width}}  {'time':>10}")
     for name, t, note in rows:

@@ -220,3 +220,42 @@ def fig6(data):
         ax_a.legend(loc="upper left", fontsize=7)
         ax_b.legend(loc="upper right", fontsize=7)
     return fig
+
+
+def _response_panel(ax, sim, label):
+    ax.plot(sim.t, 1e3 * sim.y[:, 0], lw=0.8, color="tab:blue", label=r"$h$ (mm)")
+    ax.plot(sim.t, 1e3 * sim.y[:, 1], lw=0.8, color="tab:orange", label=r"$\alpha$ (mrad)")
+    ax.set_xlabel("time t (s)")
+    ax.set_ylabel(r"$h$ (mm), $\alpha$ (mrad)")
+    ax.set_title(label)
+
+
+def fig4(data, names=("(a)", "(b)"), suptitle=None):
+    """Fig. 4 (and each half of Fig. 11): responses at tau_c (1 - chi) and tau_c (1 + chi)."""
+    with style():
+        fig, ((ax_a, ax_b),) = new_figure(ncols=2, width=8.0, height=3.2)
+        _fig4_panels(ax_a, ax_b, data, names)
+        if suptitle:
+            fig.suptitle(suptitle, fontsize=9)
+        ax_a.legend(loc="upper right", fontsize=7)
+    return fig
+
+
+def _fig4_panels(ax_a, ax_b, data, names):
+    for ax, sim, meas, root, name, sign in (
+            (ax_a, data.below, data.measured_below, data.root_below, names[0], "-"),
+            (ax_b, data.above, data.measured_above, data.root_above, names[1], "+")):
+        _response_panel(ax, sim, fr"{name} $\tau = \tau_c(1 {sign} \chi)$ = {sim.tau:.5f} s")
+        ax.text(0.02, 0.03, f"measured: {meas.sigma:+.3f} 1/s, {meas.omega:.2f} rad/s\n"
+                f"rightmost root: {root.real:+.3f} 1/s, {root.imag:.2f} rad/s",
+                transform=ax.transAxes, fontsize=7, va="bottom")
+
+
+def fig11(plus, minus):
+    """Fig. 11: (a, b) case 30+ and (c, d) case 30-, below and above tau_c."""
+    with style():
+        fig, ((a, b), (c, d)) = new_figure(ncols=2, nrows=2, width=8.0, height=6.0)
+        _fig4_panels(a, b, plus, ("(a) 30+", "(b) 30+"))
+        _fig4_panels(c, d, minus, ("(c) 30-", "(d) 30-"))
+        a.legend(loc="upper right", fontsize=7)
+    return fig

@@ -132,6 +132,32 @@ def table6_quotes(speeds=PAPER_SPEEDS, weighting=1, airfoil=None, eps=1e-2, d_om
             {"quantity": "omega_c_V60", "value": rows[hi]["omega_c"]}]
 
 
+def fig4(V=30.0, weighting=1, airfoil=None, chi=0.01, t_end=2.0, order=6, reference=False):
+    """The frequency Sec. 4.1 measures on Fig. 4 (LQR, response at tau_c (1 + chi))."""
+    from .studies import lqr_delay_system, response_data
+    A0, A1 = lqr_delay_system(V, weighting, _airfoil(airfoil))
+    data = response_data(A0, A1, chi=chi, t_end=t_end, order=order)
+    value = data.root_above.imag if reference else data.measured_above.omega
+    return [{"quantity": "fig4_omega", "value": float(value)}]
+
+
+def fig11(V=30.0, airfoil=None, chi=0.01, t_end=2.0, order=6, reference=False):
+    """The frequencies Sec. 4.3 measures on Fig. 11, from the gains printed in Table 8.
+
+    Table 8's gains are the paper's *input data* here (its own pole placement is
+    not reproduced yet, issue 5); what is computed is the response to them.
+    """
+    from .studies import placement_delay_system, response_data
+    rows = []
+    for r in load_table("table8")["rows"]:
+        A0, A1 = placement_delay_system(V, r["f"], r["g"], _airfoil(airfoil))
+        data = response_data(A0, A1, chi=chi, t_end=t_end, order=order)
+        value = data.root_above.imag if reference else data.measured_above.omega
+        name = "fig11_omega_30plus" if r["case"] == "30+" else "fig11_omega_30minus"
+        rows.append({"quantity": name, "value": float(value)})
+    return rows
+
+
 def fig2(airfoil=None, reference=False):
     """The numbers Sec. 2 quotes from Fig. 2: V = 0 modes, flutter and frequency crossing."""
     p = _airfoil(airfoil)
@@ -187,14 +213,17 @@ RESULTS = {
     "table3": ("table3", table3),
     "table6": ("table6", table6),
     "table6_quotes": ("text", table6_quotes),
+    "fig4": ("text", fig4),
+    "fig11": ("text", fig11),
 }
 
 #: Results whose ``reference=True`` rows hold the same quantities, by other methods
-#: (for Tables 3 and 6 they hold the true delay margin instead of the prediction).
+#: (for Tables 3 and 6 they hold the true delay margin instead of the prediction; for
+#: Figs. 4 and 11 the rightmost root's frequency instead of the measured one).
 SAME_QUANTITY_REFERENCE = ("table1", "fig2", "table2", "table4", "table5", "table7")
 
 #: Results not reproduced yet, and the issue that will.
-ISSUE_OF = {"fig3": 3, "fig5": 3, "fig6": 3, "fig4": 4, "fig11": 4,
+ISSUE_OF = {
             "fig7": 5, "fig8": 5, "table8": 5, "table9": 5, "fig9": 5, "fig10": 5, "fig12": 5,
             "table10": 5, "table11": 5, "fig13": 5}
 

@@ -14,14 +14,23 @@ from .lqr import design_lqr
 from .spectrum import track_dde_roots
 from .taylor import taylor_eigenvalues, track_primary
 
-__all__ = ["lqr_delay_system", "Fig3Data", "fig3_data", "Fig5Data", "fig5_data", "Fig6Data",
-           "fig6_data"]
+__all__ = ["lqr_delay_system", "placement_delay_system", "Fig3Data", "fig3_data", "Fig5Data",
+           "fig5_data", "Fig6Data", "fig6_data", "ResponseData", "response_data"]
 
 
 def lqr_delay_system(V, weighting=1, params=None):
     """``(A0, A1)`` of the LQR-controlled airfoil with delay: ``A0 = A``, ``A1 = -B G``."""
     d = design_lqr(V, weighting, params)
     return d.A, -d.B @ d.G
+
+
+def placement_delay_system(V, f, g, params=None):
+    """``(A0, A1)`` of the airfoil under given gains f, g (e.g. Table 8's pole placement)."""
+    from .lqr import join_gain
+    from .model import state_space
+
+    A, B = state_space(V, params)
+    return A, -B @ join_gain(f, g)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -137,3 +146,54 @@ def fig6_data(cases=(1, 2, 3, 4), speeds=tuple(range(25, 61)), params=None):
         poles[case], hybrid[case], exact[case] = np.array(P), np.array(H), np.array(X)
         uncontrolled = np.array(U)
     return Fig6Data(speeds, tuple(cases), poles, uncontrolled, hybrid, exact)
+
+
+@dataclasses.dataclass(frozen=True)
+class ResponseData:
+    """Responses just below and above the critical delay (Figs. 4 and 11).
+
+    Attributes
+    ----------
+    tau_c : float
+        The critical delay the responses bracket (the hybrid prediction).
+    tau_exact : float
+        The exact critical delay.
+    chi : float
+    below, above : Simulation
+        At ``tau_c (1 - chi)`` and ``tau_c (1 + chi)``.
+    measured_below, measured_above : Oscillation
+        Growth rate and frequency measured on h after the transient.
+    root_below, root_above : complex
+        The rightmost characteristic root of Eq. (24) at those delays.
+    """
+
+    tau_c: float
+    tau_exact: float
+    chi: float
+    below: object
+    above: object
+    measured_below: object
+    measured_above: object
+    root_below: complex
+    root_above: complex
+
+
+def response_data(A0, A1, chi=0.01, t_end=2.0, tau_c=None, order=None, y0=None):
+    """Integrate at ``tau_c (1 -+ chi)`` and measure the responses (Sec. 4.1).
+
+    ``tau_c`` defaults to the hybrid prediction of the given Taylor ``order``
+    (``None``: the lowest of 3..6 meeting eps).
+    """
+    from .simulation import measure_oscillation, simulate
+    from .spectrum import dde_roots
+
+    if tau_c is None:
+        tau_c = critical_delay_hybrid(A0, A1, order=order).tau_c
+    out = {}
+    for name, tau in (("below", tau_c * (1 - chi)), ("above", tau_c * (1 + chi))):
+        sim = simulate(A0, A1, tau, t_end, y0=y0)
+        out[name] = sim
+        out[f"measured_{name}"] = measure_oscillation(sim.t, sim.y[:, 0], t_start=t_end / 4)
+        root = dde_roots(A0, A1, tau, n_roots=1)[0]
+        out[f"root_{name}"] = complex(root.real, abs(root.imag))
+    return ResponseData(tau_c=tau_c, tau_exact=delay_margin_exact(A0, A1)[0], chi=chi, **out)
