@@ -13,5 +13,9 @@ from .lqr import (
     closed_loop_poles, associate_poles,
 )
 from .tracking import track_eigenvalues
+from .placement import robust_place, place_knv0, paper_poles, placement_families, correlation
+from .delay import delay_margin_exact, frequency_sweep
+from .hybrid import critical_delay_hybrid
+from .simulation import simulate
 
 __version__ = "0.1.0"

@@ -1,0 +1,335 @@
+"""Robust multi-input pole placement (Sec. 3.1 and 4.3; Eq. 16) and gain correlation (Eq. 28).
+
+:func:`robust_place` implements method 0 of Kautsky, Nichols and Van Dooren,
+"Robust pole assignment in linear state feedback", Int. J. Control 41 (1985)
+1129-1155, in the form MATLAB's ``place`` uses it (the tool the paper used),
+with complex conjugate poles:
+
+1. ``B = U S V^H`` (SVD); ``U0`` spans range(B), ``U1`` its complement.
+2. For each requested pole ``p_j`` the closed-loop eigenvector must lie in
+   ``S_j = null(U1^H (p_j I - A))`` (dimension m for m inputs); with complex
+   poles the subspace ``S_r = null([U1^H; U1^H A])``, common to all ``S_j``, is
+   split off so that a complex ``x_j`` is not nearly real.
+3. Start from the first basis vector of each ``S_j``; then, for a fixed number of
+   sweeps, replace each ``x_j`` by the unit vector of ``S_j`` closest to the normal
+   of the span of the other eigenvectors (method 0), which lowers the condition
+   number of ``X``, the robustness measure. Only one pole of each conjugate pair
+   is updated; its partner's eigenvector is the complex conjugate, so that the
+   gain is real. If the update of a complex ``x_j`` is nearly real (then ``x_j``
+   and its conjugate are nearly parallel), a basis vector of ``S_j`` is mixed in.
+4. ``A - B G = X diag(p) X^-1``: ``G = V S^-1 U0^H (A - Re(X diag(p) X^-1))``.
+
+The number of sweeps is fixed (MATLAB uses 5), not iterated to convergence, and
+the start and the near-real fix depend on the null-space bases the SVD returns:
+this is why tiny changes of the poles can change the gain found (Sec. 4.3).
+"""
+import dataclasses
+import math
+
+import numpy as np
+
+from ._validation import finite_array, finite_scalar, square_matrix
+
+__all__ = ["Placement", "Families", "placement_families", "robust_place", "place_knv0",
+           "paper_poles", "perturbed_poles", "correlation", "correlation_matrix",
+           "eigenvector_condition"]
+
+_EPS = np.finfo(float).eps
+
+
+def _null(M, extra_rank_tol=100):
+    """Orthonormal basis of the null space of M (SVD, MATLAB's rank tolerance)."""
+    _, s, vh = np.linalg.svd(M)
+    r = int(np.sum(s > extra_rank_tol * _EPS * (s[0] if s.size else 0.0)))
+    return vh[r:].conj().T
+
+
+@dataclasses.dataclass(frozen=True)
+class Placement:
+    """Result of :func:`place_knv0`.
+
+    Attributes
+    ----------
+    G : (m, n) ndarray
+        Real gain with ``eig(A - B G)`` = the requested poles.
+    X : (n, n) complex ndarray
+        Closed-loop eigenvectors (unit columns).
+    poles : (n,) complex ndarray
+        The requested poles, in the order of the columns of X.
+    condition : float
+        ``cond(X)``, KNV's robustness measure (lower is more robust).
+    achieved : (n,) complex ndarray
+        ``eig(A - B G)`` matched to ``poles``.
+    """
+
+    G: np.ndarray
+    X: np.ndarray
+    poles: np.ndarray
+    condition: float
+    achieved: np.ndarray
+
+
+def _check_poles(poles, n, rank):
+    p = np.asarray(poles, dtype=complex).ravel()
+    if p.size != n:
+        raise ValueError(f"poles must have {n} entries (one per state), got {p.size}")
+    if not np.all(np.isfinite(p)):
+        raise ValueError("poles must be finite")
+    scale = max(1.0, np.abs(p).max())
+    upper = np.sort_complex(p[p.imag > 1e-12 * scale])
+    lower = np.sort_complex(p[p.imag < -1e-12 * scale].conj())
+    if upper.size != lower.size or not np.allclose(upper, lower, rtol=1e-12, atol=1e-12 * scale):
+        raise ValueError("poles must be closed under complex conjugation (a real gain is computed)")
+    for z in p:
+        mult = int(np.sum(np.abs(p - z) <= 1e-12 * scale))
+        if mult > rank:
+            raise ValueError(f"the pole {z:.6g} is repeated {mult} times, more than rank(B) = {rank}")
+    return p
+
+
+def _random_unitary(k, rng):
+    z = rng.standard_normal((k, k)) + 1j * rng.standard_normal((k, k))
+    q, r = np.linalg.qr(z)
+    return q * (np.diag(r) / np.abs(np.diag(r)))
+
+
+def place_knv0(A, B, poles, sweeps=5, rotate=None):
+    """Robust pole placement, KNV method 0 (see the module docstring).
+
+    Parameters
+    ----------
+    A : (n, n) array_like
+    B : (n, m) array_like, rank m <= n
+    poles : (n,) array_like of complex
+        Closed under conjugation; no pole repeated more than rank(B) times.
+    sweeps : int, optional
+        Sweeps of method 0 over the eigenvectors (MATLAB: 5).
+    rotate : numpy.random.Generator, optional
+        Rotate each null-space basis ``S_j`` (within the part outside ``S_r``) by a
+        random unitary matrix before starting. The SVD defines these bases only up
+        to such a rotation, so this explores the starts that different LAPACK
+        builds, or tiny changes of the poles, may produce.
+
+    Returns
+    -------
+    Placement
+
+    Raises
+    ------
+    ValueError
+        On bad shapes or values, poles not closed under conjugation, poles
+        repeated beyond rank(B), (A, B) not controllable, or a placement whose
+        eigenvectors are numerically dependent.
+
+    Examples
+    --------
+    >>> from airfoil_delay import state_space
+    >>> A, B = state_space(30.0)
+    >>> p = paper_poles(A, gamma=-1.0)
+    >>> r = place_knv0(A, B, p)
+    >>> bool(np.allclose(np.sort_complex(r.achieved), np.sort_complex(p), rtol=1e-8))
+    True
+    """
+    A = square_matrix("A", A)
+    n = A.shape[0]
+    B = finite_array("B", B, ndim=2)
+    if B.shape[0] != n:
+        raise ValueError(f"B must have {n} rows to match A, got shape {B.shape}")
+    sweeps = int(sweeps)
+    if sweeps < 0:
+        raise ValueError(f"sweeps must be >= 0, got {sweeps}")
+    U, s, vh = np.linalg.svd(B)
+    m = int(np.sum(s > 100 * _EPS * s[0])) if s.size and s[0] > 0 else 0
+    if m == 0:
+        raise ValueError("B has rank 0: nothing can be placed")
+    p = _check_poles(poles, n, m)
+    for lam in np.linalg.eigvals(A):  # PBH: every mode must be reachable
+        sv = np.linalg.svd(np.hstack([lam * np.eye(n) - A, B]), compute_uv=False)
+        if sv[-1] <= 1e-10 * sv[0]:
+            raise ValueError(f"(A, B) is not controllable: the mode {lam:.6g} cannot be moved")
+    U0, U1 = U[:, :m], U[:, m:]
+    scale = max(1.0, np.abs(p).max())
+    real = np.sort(p[np.abs(p.imag) <= 1e-12 * scale].real).astype(complex)
+    upper = p[p.imag > 1e-12 * scale]
+    n_cc = upper.size
+    order = np.concatenate([real, upper, upper.conj()])  # real, then one of each pair, then partners
+
+    if m == n:
+        M = np.real(np.diag(order)) if n_cc == 0 else None
+        X = np.eye(n, dtype=complex)
+        if M is None:  # a real block-diagonal matrix with the requested poles
+            M = np.diag(np.concatenate([real.real, np.repeat(upper.real, 2)]))
+            for k, z in enumerate(upper):
+                i = real.size + 2 * k
+                M[i, i + 1], M[i + 1, i] = z.imag, -z.imag
+        G = vh.conj().T @ np.diag(1 / s) @ U0.conj().T @ (A - M)
+        return _finish(A, B, G.real, X, order)
+
+    Sr = np.zeros((n, 0))
+    if n_cc:
+        Sr = _null(np.vstack([U1.conj().T, U1.conj().T @ A]))
+    S = []
+    for z in order[: n - n_cc]:
+        if n_cc and z.imag != 0:
+            Sj = _null(np.vstack([U1.conj().T @ (z * np.eye(n) - A), Sr.conj().T]))
+        else:
+            Sj = _null(U1.conj().T @ (z * np.eye(n) - A))
+        if rotate is not None:
+            Sj = Sj @ _random_unitary(Sj.shape[1], rotate)
+        S.append(np.hstack([Sj, Sr]) if n_cc and z.imag != 0 else Sj)
+    X = np.empty((n, n), dtype=complex)
+    for j, Sj in enumerate(S):
+        X[:, j] = Sj[:, 0]
+    X[:, n - n_cc:] = X[:, n - 2 * n_cc: n - n_cc].conj()
+
+    if m > 1:
+        for k in range(1, sweeps + 1):
+            for j in range(n - n_cc):
+                others = np.delete(X, j, axis=1)
+                q = np.linalg.qr(others, mode="complete")[0][:, -1]  # normal to the others
+                y = S[j].conj().T @ q
+                nu = np.linalg.norm(y)
+                if nu > math.sqrt(_EPS):
+                    y = S[j] @ y / nu
+                    if n_cc and order[j].imag != 0 and abs(y.conj() @ y.conj()) > 0.9:
+                        # Nearly real: x_j and its conjugate nearly parallel; mix in a
+                        # basis vector of S_j outside S_r.
+                        idx = k % (S[j].shape[1] - Sr.shape[1])
+                        y = (y + S[j][:, idx]) / math.sqrt(2)
+                    X[:, j] = y
+                if j >= n - 2 * n_cc:
+                    X[:, j + n_cc] = X[:, j].conj()
+    if np.linalg.cond(X) * _EPS >= 1.0:
+        raise ValueError("cannot place the poles there: the eigenvectors are dependent")
+    M = np.real(X @ np.diag(order) @ np.linalg.inv(X))
+    G = vh.conj().T[:, :m] @ (np.diag(1 / s[:m]) @ U0.conj().T @ (A - M))
+    return _finish(A, B, np.real(G), X, order)
+
+
+def _finish(A, B, G, X, order):
+    from .tracking import match_to
+    achieved = match_to(order, np.linalg.eigvals(A - B @ G))
+    return Placement(G=G, X=X, poles=order, condition=float(np.linalg.cond(X)), achieved=achieved)
+
+
+def robust_place(A, B, poles, sweeps=5, rotate=None):
+    """Real gain ``G`` placing the poles of ``A - B G`` robustly (KNV method 0).
+
+    See :func:`place_knv0` for the parameters and :class:`Placement` for the
+    eigenvectors and the robustness measure.
+    """
+    return place_knv0(A, B, poles, sweeps, rotate).G
+
+
+def eigenvector_condition(A, B, G):
+    """``cond(X)`` of the closed-loop eigenvectors of ``A - B G`` (unit columns)."""
+    _, X = np.linalg.eig(np.asarray(A) - np.asarray(B) @ np.asarray(G))
+    return float(np.linalg.cond(X / np.linalg.norm(X, axis=0)))
+
+
+def paper_poles(A, gamma=-1.0):
+    """The closed-loop poles of Eq. (16) for the uncontrolled matrix ``A``.
+
+    The stable pair is kept; the unstable pair ``lambda_{1,2}`` (largest real part)
+    gets its real part scaled by ``gamma`` (< 0 for a stabilising design).
+
+    Returns
+    -------
+    (4,) complex ndarray
+        ``[lambda_1, conj(lambda_1), lambda_3, conj(lambda_3)]`` (lambda_1: Im > 0).
+
+    Raises
+    ------
+    ValueError
+        If ``gamma >= 0`` or the uncontrolled system is already stable (Eq. 16
+        needs an unstable pair to move).
+    """
+    gamma = finite_scalar("gamma", gamma, high=0.0, high_open=True)
+    lam = np.linalg.eigvals(np.asarray(A, dtype=float))
+    up = lam[lam.imag > 0]
+    if up.size != 2:
+        raise ValueError("Eq. (16) needs two oscillatory pole pairs")
+    up = up[np.argsort(-up.real)]
+    if up[0].real <= 0:
+        raise ValueError("the uncontrolled system is stable: Eq. (16) has no unstable pair "
+                         f"to move (its rightmost pole has real part {up[0].real:.4g})")
+    l1 = gamma * up[0].real + 1j * up[0].imag
+    return np.array([l1, l1.conj(), up[1], up[1].conj()])
+
+
+def perturbed_poles(poles, epsilon):
+    """``(1 + epsilon) lambda_{1,2}`` of Sec. 4.3 (the first conjugate pair only)."""
+    p = np.array(poles, dtype=complex)
+    p[:2] *= 1.0 + finite_scalar("epsilon", epsilon)
+    return p
+
+
+def correlation(Ga, Gb):
+    """The correlation coefficient r_ab of Eq. (28) between two gain matrices."""
+    a = np.asarray(Ga, dtype=float).ravel()
+    b = np.asarray(Gb, dtype=float).ravel()
+    a, b = a - a.mean(), b - b.mean()
+    return float(a @ b / math.sqrt((a @ a) * (b @ b)))
+
+
+def correlation_matrix(gains):
+    """r_ab of Eq. (28) for every pair of a stack of gains, shape (N, N)."""
+    g = np.asarray(gains, dtype=float).reshape(len(gains), -1)
+    g = g - g.mean(axis=1, keepdims=True)
+    g = g / np.linalg.norm(g, axis=1, keepdims=True)
+    return g @ g.T
+
+
+@dataclasses.dataclass(frozen=True)
+class Families:
+    """The two families of robust placements at one speed (Sec. 4.3).
+
+    Attributes
+    ----------
+    plus, minus : Placement
+        A converged representative of each family: ``plus`` raises the flutter
+        frequency at tau_c above omega_0 (Delta omega_c > 0, case V+), ``minus``
+        lowers it (case V-).
+    tau_c, omega_c : dict
+        ``{"+": ..., "-": ...}`` exact critical delay and frequency of each.
+    omega_0 : float
+        Imaginary part of lambda_1 (the controlled pair that becomes unstable).
+    counts : dict
+        How many of the random starts converged to each family.
+    """
+
+    plus: Placement
+    minus: Placement
+    tau_c: dict
+    omega_c: dict
+    omega_0: float
+    counts: dict
+
+
+def placement_families(A, B, poles, n_starts=40, sweeps=50, seed=0):
+    """Run KNV method 0 from random rotations of the null-space bases, to convergence.
+
+    Every converged solution has the same robustness measure cond(X), yet they
+    fall into two families with very different critical delays; they are told
+    apart by the sign of Delta omega_c = (omega_c - omega_0) / omega_0.
+
+    Raises
+    ------
+    ValueError
+        If one of the two families is not found from the starts tried.
+    """
+    from .delay import delay_margin_exact
+
+    rng = np.random.default_rng(seed)
+    omega_0 = float(np.abs(np.asarray(poles)[0].imag))
+    found = {"+": [], "-": []}
+    for _ in range(int(n_starts)):
+        r = place_knv0(A, B, poles, sweeps=sweeps, rotate=rng)
+        tau, omega = delay_margin_exact(A, -B @ r.G)
+        found["+" if omega > omega_0 else "-"].append((r.condition, r, tau, omega))
+    if not found["+"] or not found["-"]:
+        raise ValueError(f"only one family found from {n_starts} starts; try more")
+    best = {k: min(v, key=lambda x: x[0]) for k, v in found.items()}
+    return Families(best["+"][1], best["-"][1], {k: v[2] for k, v in best.items()},
+                    {k: v[3] for k, v in best.items()}, omega_0,
+                    {k: len(v) for k, v in found.items()})

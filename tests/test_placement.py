@@ -1,0 +1,89 @@
+"""Robust pole placement (KNV method 0), Eq. (16), perturbations and Eq. (28)."""
+import numpy as np
+import pytest
+from scipy.signal import place_poles
+
+from airfoil_delay import state_space
+from airfoil_delay.delay import delay_margin_exact
+from airfoil_delay.placement import (correlation, correlation_matrix, eigenvector_condition,
+                                     paper_poles, perturbed_poles, place_knv0, placement_families,
+                                     robust_place)
+
+
+def random_system(n=5, m=2, seed=3):
+    rng = np.random.default_rng(seed)
+    return rng.standard_normal((n, n)), rng.standard_normal((n, m))
+
+
+@pytest.mark.parametrize("poles", [
+    [-1.0, -2.0, -3.0, -4.0, -5.0],
+    [-1 + 2j, -1 - 2j, -3.0, -0.5 + 1j, -0.5 - 1j],
+    [-2.0, -2.0, -1 + 1j, -1 - 1j, -4.0],  # a double pole, allowed with two inputs
+])
+def test_poles_are_placed(poles):
+    A, B = random_system()
+    r = place_knv0(A, B, poles)
+    assert np.isrealobj(r.G) and r.G.shape == (2, 5)
+    achieved = np.linalg.eigvals(A - B @ r.G)
+    for p in poles:
+        assert np.min(np.abs(achieved - p)) < 1e-8 * max(1, abs(p)) * 10
+
+
+def test_method0_improves_conditioning_and_compares_with_yt():
+    A, B = random_system()
+    poles = [-1 + 2j, -1 - 2j, -3.0, -0.5 + 1j, -0.5 - 1j]
+    start = place_knv0(A, B, poles, sweeps=0).condition
+    knv = place_knv0(A, B, poles, sweeps=20).condition
+    yt = place_poles(A, B, poles, method="YT")
+    cond_yt = eigenvector_condition(A, B, yt.gain_matrix)
+    assert knv <= start
+    assert knv < 2 * cond_yt, (knv, cond_yt)  # both aim at a well-conditioned X
+
+
+def test_airfoil_placement_and_eq16():
+    A, B = state_space(30.0)
+    p = paper_poles(A, gamma=-1.0)
+    np.testing.assert_allclose(p[0], -4.40003896 + 27.14169907j, rtol=1e-8)
+    np.testing.assert_allclose(p[2], -20.7089159 + 24.50056488j, rtol=1e-8)
+    G = robust_place(A, B, p)
+    achieved = np.linalg.eigvals(A - B @ G)
+    for z in p:
+        assert np.min(np.abs(achieved - z)) / abs(z) < 1e-8
+    q = perturbed_poles(p, 1e-8)
+    assert q[0] == pytest.approx(p[0] * (1 + 1e-8)) and q[2] == p[2]
+
+
+def test_two_families_of_equal_robustness():
+    A, B = state_space(30.0)
+    F = placement_families(A, B, paper_poles(A), n_starts=30, seed=1)
+    assert F.plus.condition == pytest.approx(F.minus.condition, rel=1e-6)
+    assert F.tau_c["+"] > 2 * F.tau_c["-"]  # the paper's ~0.0175 s against ~0.0075 s
+    assert F.omega_c["+"] > F.omega_0 > F.omega_c["-"]
+    assert 0.9 < correlation(F.plus.G, F.minus.G) < 0.99
+
+
+def test_correlation_eq28():
+    G = np.arange(8.0).reshape(2, 4)
+    assert correlation(G, G) == pytest.approx(1.0)
+    assert correlation(G, -G) == pytest.approx(-1.0)
+    assert correlation(G, 3 * G + 7) == pytest.approx(1.0)
+    R = correlation_matrix([G, 3 * G + 1, G[::-1]])
+    assert R.shape == (3, 3) and R[0, 1] == pytest.approx(1.0)
+    assert R[0, 2] == pytest.approx(correlation(G, G[::-1]))
+
+
+def test_placement_bad_input():
+    A, B = state_space(30.0)
+    p = paper_poles(A)
+    with pytest.raises(ValueError, match="conjugation"):
+        robust_place(A, B, [-1 + 1j, -1 + 1j, -2.0, -3.0])
+    with pytest.raises(ValueError, match="repeated 3 times"):
+        robust_place(A, B, [-1.0, -1.0, -1.0, -2.0])
+    with pytest.raises(ValueError, match="not controllable"):  # modes -3, -4 decoupled from B
+        robust_place(np.diag([-1.0, -2.0, -3.0, -4.0]), np.eye(4)[:, :2], p)
+    with pytest.raises(ValueError, match="poles must have 4 entries"):
+        robust_place(A, B, p[:3])
+    with pytest.raises(ValueError, match="gamma must be < 0"):
+        paper_poles(A, gamma=0.5)
+    with pytest.raises(ValueError, match="stable"):
+        paper_poles(state_space(10.0)[0])
