@@ -34,8 +34,8 @@ def test_saved_rows_are_stable_and_relative():
 
 
 def test_bad_requests():
-    with pytest.raises(ValueError, match="not reproduced yet .issue 5"):
-        reproduce("table9")
+    with pytest.raises(ValueError, match="not reproduced yet; available: table1"):
+        reproduce("fig99")
     with pytest.raises(ValueError, match="takes"):
         reproduce("table2", speed=30)
     with pytest.raises(ValueError, match="airfoil"):

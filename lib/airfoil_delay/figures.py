@@ -259,3 +259,83 @@ def fig11(plus, minus):
         _fig4_panels(c, d, minus, ("(c) 30-", "(d) 30-"))
         a.legend(loc="upper right", fontsize=7)
     return fig
+
+
+GROUP_COLOURS = {1: "tab:red", -1: "tab:blue"}
+
+
+def fig7(data, published=None):
+    """Fig. 7: tau_c and Delta omega_c for the perturbed placements, (a) as computed
+    with numpy's SVD bases, (b) with the bases randomly rotated."""
+    with style():
+        fig, ((ax_a, ax_b),) = new_figure(ncols=2, width=8.0, height=3.4)
+        for ax, kind, title in ((ax_a, "deterministic", "(a) SVD bases as returned"),
+                                (ax_b, "rotated", "(b) SVD bases randomly rotated")):
+            g = data.groups(kind)
+            for sign, name in ((1, r"$\Delta\omega_c > 0$ (V+)"), (-1, r"$\Delta\omega_c < 0$ (V-)")):
+                sel = g == sign
+                ax.plot(data.tau_c[kind][sel], data.delta_omega(kind)[sel], "o", ms=3, mfc="none",
+                        color=GROUP_COLOURS[sign], label=f"{name}: {sel.sum()}")
+            if published:
+                ax.plot(published["tau"], published["domega"], "k+", ms=8, label="paper, Table 9 (order 6)")
+            ax.axhline(0.0, lw=0.8, color="0.3")
+            ax.set_xlabel(r"critical time delay $\tau_c$ (s)")
+            ax.set_ylabel(r"$\Delta\omega_c = (\omega_c - \omega_0)/\omega_0$")
+            ax.set_title(title)
+            ax.legend(loc="lower right", fontsize=7)
+    return fig
+
+
+def fig8(R, groups):
+    """Fig. 8: the correlation r_ab (Eq. 28) of the gains, ordered by group."""
+    order = np.argsort(-np.asarray(groups), kind="stable")
+    with style():
+        fig, ((ax,),) = new_figure(width=4.6, height=4.0)
+        im = ax.imshow(R[np.ix_(order, order)], cmap="copper", origin="lower")
+        fig.colorbar(im, ax=ax, label=r"$r_{ab}$")
+        n_plus = int(np.sum(np.asarray(groups) > 0))
+        ax.axhline(n_plus - 0.5, color="white", lw=0.6)
+        ax.axvline(n_plus - 0.5, color="white", lw=0.6)
+        ax.set_xlabel("simulation b (V+ first, then V-)")
+        ax.set_ylabel("simulation a")
+    return fig
+
+
+def fig12(speeds, own, published, R, labels):
+    """Fig. 12: (a) (tau_c, omega_c) of both families over V, (b) correlation of their gains."""
+    with style():
+        fig, ((ax_a, ax_b),) = new_figure(ncols=2, width=8.5, height=3.8)
+        for sign, marker in (("+", "o"), ("-", "s")):
+            t, w = own[sign]
+            ax_a.plot(t, w, marker, ms=4, mfc="none", color=GROUP_COLOURS[1 if sign == "+" else -1],
+                      label=f"V{sign}, computed")
+            if published:
+                tp, wp = published[sign]
+                ax_a.plot(tp, wp, "k+", ms=6, label="paper, Table 11" if sign == "+" else None)
+        ax_a.set_xlabel(r"critical time delay $\tau_c$ (s)")
+        ax_a.set_ylabel(r"angular frequency $\omega_c$ (rad/s)")
+        ax_a.set_title(f"(a) V = {speeds[0]:g}-{speeds[-1]:g} m/s")
+        ax_a.legend(loc="lower right", fontsize=7)
+        im = ax_b.imshow(R, cmap="copper", origin="lower")
+        fig.colorbar(im, ax=ax_b, label=r"$r_{ab}$")
+        ax_b.set_xticks(range(len(labels)), labels, rotation=90, fontsize=5)
+        ax_b.set_yticks(range(len(labels)), labels, fontsize=5)
+        ax_b.set_title("(b) correlation of the gains")
+    return fig
+
+
+def fig13(data):
+    """Fig. 13: (tau_c, omega_c) of the parametric study, coloured by gamma."""
+    colours = {-0.5: "black", -1.0: "tab:red", -2.0: "tab:blue"}
+    with style():
+        fig, ((ax,),) = new_figure(width=6.0, height=4.2)
+        for g in np.unique(data.gamma)[::-1]:
+            sel = data.gamma == g
+            ax.plot(data.tau_c[sel], data.omega_c[sel], ".", ms=1.5, color=colours.get(g, "0.5"),
+                    label=fr"$\gamma$ = {g:g} ({sel.sum()} cases)")
+        ax.plot(data.hybrid_tau, data.omega_c[data.sample], "o", ms=4, mfc="none", color="tab:green",
+                label="hybrid predictor (checked sample)")
+        ax.set_xlabel(r"critical time delay $\tau_c$ (s)")
+        ax.set_ylabel(r"angular frequency $\omega_c$ (rad/s)")
+        ax.legend(loc="upper right", fontsize=7, markerscale=4)
+    return fig

@@ -19,7 +19,7 @@ import numpy as np
 from . import reference as ref
 from .delay import delay_margin_exact
 from .hybrid import critical_delay_hybrid
-from .lqr import LQR_CASES, design_lqr
+from .lqr import LQR_CASES, design_lqr, join_gain, split_gain
 from .model import eigenvalues, flutter_speed, frequency_crossing
 from .parameters import AirfoilParameters
 from .paths import output_dir, relative
@@ -158,6 +158,119 @@ def fig11(V=30.0, airfoil=None, chi=0.01, t_end=2.0, order=6, reference=False):
     return rows
 
 
+@functools.lru_cache(maxsize=64)
+def _families(V, gamma, params, n_starts, seed):
+    from .model import state_space
+    from .placement import paper_poles, placement_families
+    A, B = state_space(V, params)
+    return placement_families(A, B, paper_poles(A, gamma), n_starts=n_starts, seed=seed)
+
+
+def _placement_rows(speeds, gamma, params, n_starts, seed):
+    rows = []
+    for V in speeds:
+        F = _families(float(V), gamma, params, n_starts, seed)
+        for sign, P in (("-", F.minus), ("+", F.plus)):
+            f, g = split_gain(P.G)
+            rows.append({"case": f"{int(V)}{sign}", "V": V, "f": f.tolist(), "g": g.tolist()})
+    return rows
+
+
+def table8(V=30.0, gamma=-1.0, airfoil=None, n_starts=40, seed=0, reference=False):
+    """Table 8: one pole-placement gain per family at one speed (Sec. 4.3, Eq. 16).
+
+    The gains are converged KNV method-0 solutions from random starts (see
+    :func:`airfoil_delay.placement.placement_families`); the paper's printed gains
+    are MATLAB's 5-sweep iterates from its own SVD bases, members of the same two
+    families but not the same numbers.
+    """
+    rows = _placement_rows([V], gamma, _airfoil(airfoil), n_starts, seed)
+    return [{k: r[k] for k in ("case", "f", "g")} for r in rows[::-1]]  # 30+ first, as printed
+
+
+def table10(speeds=tuple(range(25, 36)), gamma=-1.0, airfoil=None, n_starts=40, seed=0,
+            reference=False):
+    """Table 10: the two families' gains from V = 25 to 35 m/s."""
+    return _placement_rows(speeds, gamma, _airfoil(airfoil), n_starts, seed)
+
+
+def _gains(table, source, speeds, gamma, params, n_starts, seed):
+    """``{case: (V, G)}`` from the paper's printed gains (input data) or our own."""
+    if source == "published":
+        rows = load_table(table)["rows"]
+    elif source == "own":
+        rows = _placement_rows(speeds, gamma, params, n_starts, seed)
+    else:
+        raise ValueError(f"gains must be 'published' or 'own', got {source!r}")
+    return {r["case"]: (float(r.get("V", int(r["case"][:-1]))), join_gain(r["f"], r["g"]))
+            for r in rows}
+
+
+def _hybrid_case(V, G, params, order, reference):
+    from .model import state_space
+    A, B = state_space(V, params)
+    A0, A1 = A, -B @ G
+    if reference:
+        tau_c, omega_c = delay_margin_exact(A0, A1)
+        return {"tau_c": tau_c, "omega_c": omega_c}
+    r = critical_delay_hybrid(A0, A1, order=order)
+    return {"tau_c": r.tau_c, "omega_c": r.omega_c, "criterion": r.criterion,
+            "re_minus": r.re_minus, "re_plus": r.re_plus}
+
+
+def table9(V=30.0, orders=(3, 4, 5, 6), gains="published", gamma=-1.0, airfoil=None, n_starts=40,
+           seed=0, reference=False):
+    """Table 9: the hybrid prediction by order for cases 30+ and 30-.
+
+    ``gains="published"`` takes Table 8's printed gains as input data (the
+    regression of Table 9); ``"own"`` this companion's placement.
+    """
+    p = _airfoil(airfoil)
+    cases = _gains("table8", gains, [V], gamma, p, n_starts, seed)
+    return [{"case": c, "order": int(k), **_hybrid_case(Vc, G, p, int(k), reference)}
+            for c in sorted(cases, key=lambda c: c[-1] == "-") for k in orders
+            for Vc, G in [cases[c]]]
+
+
+def table11(speeds=tuple(range(25, 36)), order=5, gains="published", gamma=-1.0, airfoil=None,
+            n_starts=40, seed=0, reference=False):
+    """Table 11: the order-5 prediction for both families from V = 25 to 35 m/s."""
+    p = _airfoil(airfoil)
+    cases = _gains("table10", gains, speeds, gamma, p, n_starts, seed)
+    return [{"case": c, "V": Vc, **_hybrid_case(Vc, G, p, order, reference)}
+            for c, (Vc, G) in cases.items()]
+
+
+def fig7(V=30.0, gamma=-1.0, airfoil=None, n=100, eps_max=1e-8, seed=0, reference=False):
+    """The numbers Sec. 4.3 quotes with Fig. 7: omega_0 and the two groups' critical delays.
+
+    A group's value is the median exact critical delay of its members (bases rotated).
+    """
+    from .studies import perturbation_data
+    d = perturbation_data(V, gamma, n, eps_max, seed=seed, params=_airfoil(airfoil))
+    g = d.groups("rotated")
+    tau = d.tau_c["rotated"]
+    return [{"quantity": "omega_0_V30", "value": d.omega_0},
+            {"quantity": "fig7_tau_c_group_minus", "value": float(np.median(tau[g < 0]))},
+            {"quantity": "fig7_tau_c_group_plus", "value": float(np.median(tau[g > 0]))}]
+
+
+def fig9(V=30.0, gamma=-1.0, airfoil=None, order=6, reference=False):
+    """The delay at which modes I and II of case 30- cross in frequency (Sec. 4.3, Fig. 9)."""
+    from .model import state_space
+    from .placement import paper_poles
+    from .studies import fig5_data
+    p = _airfoil(airfoil)
+    F = _families(float(V), gamma, p, 40, 0)
+    A, B = state_space(V, p)
+    d = fig5_data(A, -B @ F.minus.G, order=order, tau_max=0.01, n_tau=1001)
+    branches = d.exact if reference else d.taylor
+    gap = branches[:, 0].imag - branches[:, 1].imag
+    k = int(np.nonzero(np.sign(gap[1:]) != np.sign(gap[:-1]))[0][0])
+    tau = d.taus[k] - gap[k] * (d.taus[k + 1] - d.taus[k]) / (gap[k + 1] - gap[k])
+    return [{"quantity": "fig9_tau_mode_crossing_30minus", "value": float(tau)}]
+
+
 def fig2(airfoil=None, reference=False):
     """The numbers Sec. 2 quotes from Fig. 2: V = 0 modes, flutter and frequency crossing."""
     p = _airfoil(airfoil)
@@ -215,6 +328,12 @@ RESULTS = {
     "table6_quotes": ("text", table6_quotes),
     "fig4": ("text", fig4),
     "fig11": ("text", fig11),
+    "fig7": ("text", fig7),
+    "fig9": ("text", fig9),
+    "table8": ("table8", table8),
+    "table9": ("table9", table9),
+    "table10": ("table10", table10),
+    "table11": ("table11", table11),
 }
 
 #: Results whose ``reference=True`` rows hold the same quantities, by other methods
@@ -223,9 +342,7 @@ RESULTS = {
 SAME_QUANTITY_REFERENCE = ("table1", "fig2", "table2", "table4", "table5", "table7")
 
 #: Results not reproduced yet, and the issue that will.
-ISSUE_OF = {
-            "fig7": 5, "fig8": 5, "table8": 5, "table9": 5, "fig9": 5, "fig10": 5, "fig12": 5,
-            "table10": 5, "table11": 5, "fig13": 5}
+ISSUE_OF = {}
 
 
 def progress(items, label, min_items=100):

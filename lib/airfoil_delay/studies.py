@@ -15,7 +15,8 @@ from .spectrum import track_dde_roots
 from .taylor import taylor_eigenvalues, track_primary
 
 __all__ = ["lqr_delay_system", "placement_delay_system", "Fig3Data", "fig3_data", "Fig5Data",
-           "fig5_data", "Fig6Data", "fig6_data", "ResponseData", "response_data"]
+           "fig5_data", "Fig6Data", "fig6_data", "ResponseData", "response_data",
+           "PerturbationData", "perturbation_data", "ParametricData", "parametric_data"]
 
 
 def lqr_delay_system(V, weighting=1, params=None):
@@ -197,3 +198,93 @@ def response_data(A0, A1, chi=0.01, t_end=2.0, tau_c=None, order=None, y0=None):
         root = dde_roots(A0, A1, tau, n_roots=1)[0]
         out[f"root_{name}"] = complex(root.real, abs(root.imag))
     return ResponseData(tau_c=tau_c, tau_exact=delay_margin_exact(A0, A1)[0], chi=chi, **out)
+
+
+@dataclasses.dataclass(frozen=True)
+class PerturbationData:
+    """Fig. 7 and Fig. 8: pole-placement gains under tiny pole perturbations.
+
+    For each epsilon, ``(1 + epsilon) lambda_{1,2}`` is placed (KNV method 0, 5
+    sweeps as MATLAB) twice: with the SVD bases as numpy returns them
+    (``deterministic``) and with those bases randomly rotated (``rotated``), which
+    stands for the arbitrary bases another LAPACK build or a tiny change of the
+    poles can produce.
+    """
+
+    epsilon: np.ndarray
+    omega_0: float
+    gains: dict
+    tau_c: dict
+    omega_c: dict
+
+    def delta_omega(self, kind):
+        """Delta omega_c = (omega_c - omega_0) / omega_0 of Sec. 4.3."""
+        return (self.omega_c[kind] - self.omega_0) / self.omega_0
+
+    def groups(self, kind="rotated"):
+        """+1 where Delta omega_c > 0 (family V+), -1 elsewhere (V-)."""
+        return np.where(self.delta_omega(kind) > 0, 1, -1)
+
+
+def perturbation_data(V=30.0, gamma=-1.0, n=100, eps_max=1e-8, sweeps=5, seed=0, params=None):
+    """Data of Figs. 7 and 8."""
+    from .model import state_space
+    from .placement import paper_poles, perturbed_poles, place_knv0
+
+    A, B = state_space(V, params)
+    poles = paper_poles(A, gamma)
+    rng = np.random.default_rng(seed)
+    eps = np.linspace(-eps_max, eps_max, n)
+    gains, tau, omega = {}, {}, {}
+    for kind in ("deterministic", "rotated"):
+        G = [place_knv0(A, B, perturbed_poles(poles, e), sweeps,
+                        rotate=rng if kind == "rotated" else None).G for e in eps]
+        margins = np.array([delay_margin_exact(A, -B @ g) for g in G])
+        gains[kind], tau[kind], omega[kind] = np.array(G), margins[:, 0], margins[:, 1]
+    return PerturbationData(eps, float(abs(poles[0].imag)), gains, tau, omega)
+
+
+@dataclasses.dataclass(frozen=True)
+class ParametricData:
+    """Fig. 13: (tau_c, omega_c) of many pole placements over speeds and gammas."""
+
+    V: np.ndarray
+    gamma: np.ndarray
+    tau_c: np.ndarray
+    omega_c: np.ndarray
+    sample: np.ndarray
+    hybrid_tau: np.ndarray
+
+
+def parametric_data(gammas=(-0.5, -1.0, -2.0), speeds=np.linspace(25, 60, 50), starts=100,
+                    sweeps=5, seed=0, n_check=30, params=None):
+    """Data of Fig. 13: ``len(gammas) * len(speeds) * starts`` placements (15,000 by default).
+
+    Each case is a KNV method-0 placement from randomly rotated bases (5 sweeps)
+    and its exact delay margin; the hybrid predictor is checked on ``n_check``
+    cases drawn at random.
+    """
+    from .model import state_space
+    from .placement import paper_poles, place_knv0
+    from .results import progress
+
+    rng = np.random.default_rng(seed)
+    cases = [(g, float(V)) for g in gammas for V in speeds]
+    Vs, gs, taus, omegas, As, A1s = [], [], [], [], [], []
+    for g, V in progress(cases, "Fig. 13 speeds x gammas", min_items=10):
+        A, B = state_space(V, params)
+        poles = paper_poles(A, g)
+        for _ in range(int(starts)):
+            G = place_knv0(A, B, poles, sweeps, rotate=rng).G
+            tau, omega = delay_margin_exact(A, -B @ G)
+            Vs.append(V), gs.append(g), taus.append(tau), omegas.append(omega)
+            As.append(A), A1s.append(-B @ G)
+    sample = rng.choice(len(taus), size=min(n_check, len(taus)), replace=False)
+    hybrid = []
+    for k in sample:
+        try:
+            hybrid.append(critical_delay_hybrid(As[k], A1s[k]).tau_c)
+        except ValueError:
+            hybrid.append(math.nan)
+    return ParametricData(np.array(Vs), np.array(gs), np.array(taus), np.array(omegas),
+                          np.asarray(sample), np.array(hybrid))
