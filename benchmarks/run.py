@@ -56,6 +56,19 @@ def main():
     coarse, fine = simulate(A0, A1, tau, 2.0), simulate(A0, A1, tau, 2.0, rtol=1e-11, atol=1e-15)
     err = np.abs(coarse.y - fine.y).max() / np.abs(fine.y).max()
     rows.append(("  its error against a run at 10x finer tolerance", 0.0, f"relative {err:.1e}"))
+    from airfoil_delay.model import state_space
+    from airfoil_delay.placement import paper_poles, place_knv0
+    A, B = state_space(30.0)
+    poles = paper_poles(A)
+    rows.append(("one robust placement (KNV method 0, 5 sweeps)",
+                 best(lambda: place_knv0(A, B, poles), number=20), "target <= 20 ms"))
+
+    def fig13():
+        from airfoil_delay.studies import parametric_data
+        parametric_data()
+
+    rows.append(("Fig. 13: 15,000 placements + exact delay margins", best(fig13, repeat=1),
+                 "target <= 3 min"))
     width = max(len(r[0]) for r in rows)
     print(f"{'benchmark':<{width}}  {'time':>10}")
     for name, t, note in rows:

@@ -87,3 +87,20 @@ def test_placement_bad_input():
         paper_poles(A, gamma=0.5)
     with pytest.raises(ValueError, match="stable"):
         paper_poles(state_space(10.0)[0])
+
+
+def test_real_poles_match_scipy_knv0_on_the_literature_example():
+    """The 4-state, 2-input example of scipy's place_poles documentation: converged
+    method 0 reaches the conditioning of scipy's KNV0."""
+    A = np.array([[1.380, -0.2077, 6.715, -5.676], [-0.5814, -4.290, 0, 0.6750],
+                  [1.067, 4.273, -6.654, 5.893], [0.0480, 4.273, 1.343, -2.104]])
+    B = np.array([[0, 5.679], [1.136, 1.136], [0, 0], [-3.146, 0]])
+    poles = [-0.2, -0.5, -5.0566, -8.6659]
+    ours = place_knv0(A, B, poles, sweeps=100)
+    with pytest.warns(UserWarning, match="Convergence"):  # scipy's own stopping test
+        ref = place_poles(A, B, poles, method="KNV0", maxiter=100, rtol=1e-12)
+    cond_ref = eigenvector_condition(A, B, ref.gain_matrix)
+    # scipy's KNV0 updates each eigenvector by a rank-one SVD step, MATLAB's (ours) by a
+    # projection; both end within 1 % of the same conditioning (2.54 and 2.53 here).
+    assert ours.condition == pytest.approx(cond_ref, rel=1e-2)
+    np.testing.assert_allclose(np.sort(np.linalg.eigvals(A - B @ ours.G).real), np.sort(poles), rtol=1e-8)
