@@ -4,7 +4,6 @@ import pytest
 from scipy.signal import place_poles
 
 from airfoil_delay import state_space
-from airfoil_delay.delay import delay_margin_exact
 from airfoil_delay.placement import (correlation, correlation_matrix, eigenvector_condition,
                                      paper_poles, perturbed_poles, place_knv0, placement_families,
                                      robust_place)

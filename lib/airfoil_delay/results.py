@@ -258,7 +258,6 @@ def fig7(V=30.0, gamma=-1.0, airfoil=None, n=100, eps_max=1e-8, seed=0, referenc
 def fig9(V=30.0, gamma=-1.0, airfoil=None, order=6, reference=False):
     """The delay at which modes I and II of case 30- cross in frequency (Sec. 4.3, Fig. 9)."""
     from .model import state_space
-    from .placement import paper_poles
     from .studies import fig5_data
     p = _airfoil(airfoil)
     F = _families(float(V), gamma, p, 40, 0)

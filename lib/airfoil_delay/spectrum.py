@@ -6,7 +6,7 @@ generator of the delay equation (Breda, Maset and Vermiglio, SIAM J. Sci. Comput
 27 (2005) 482-495), then polished by Newton's method on Eq. (24) itself, so that
 the values returned are exact roots to machine precision.
 """
-import math
+import math  # noqa: F401 - used by the doctest of dde_roots
 
 import numpy as np
 
