@@ -292,6 +292,7 @@ def fig8(R, groups):
     with style():
         fig, ((ax,),) = new_figure(width=4.6, height=4.0)
         im = ax.imshow(R[np.ix_(order, order)], cmap="copper", origin="lower")
+        ax.grid(False)
         fig.colorbar(im, ax=ax, label=r"$r_{ab}$")
         n_plus = int(np.sum(np.asarray(groups) > 0))
         ax.axhline(n_plus - 0.5, color="white", lw=0.6)
@@ -301,8 +302,12 @@ def fig8(R, groups):
     return fig
 
 
-def fig12(speeds, own, published, R, labels):
-    """Fig. 12: (a) (tau_c, omega_c) of both families over V, (b) correlation of their gains."""
+def fig12(data, published=None):
+    """Fig. 12: (a) (tau_c, omega_c) of both families over V, (b) correlation of their gains.
+
+    ``published``: ``{"+": (tau, omega), "-": (tau, omega)}`` drawn as +, if given.
+    """
+    speeds, own, R, labels = data.speeds, data.families, data.R, data.labels
     with style():
         fig, ((ax_a, ax_b),) = new_figure(ncols=2, width=8.5, height=3.8)
         for sign, marker in (("+", "o"), ("-", "s")):
@@ -317,6 +322,7 @@ def fig12(speeds, own, published, R, labels):
         ax_a.set_title(f"(a) V = {speeds[0]:g}-{speeds[-1]:g} m/s")
         ax_a.legend(loc="lower right", fontsize=7)
         im = ax_b.imshow(R, cmap="copper", origin="lower")
+        ax_b.grid(False)
         fig.colorbar(im, ax=ax_b, label=r"$r_{ab}$")
         ax_b.set_xticks(range(len(labels)), labels, rotation=90, fontsize=5)
         ax_b.set_yticks(range(len(labels)), labels, fontsize=5)

@@ -16,7 +16,8 @@ from .taylor import taylor_eigenvalues, track_primary
 
 __all__ = ["lqr_delay_system", "placement_delay_system", "Fig3Data", "fig3_data", "Fig5Data",
            "fig5_data", "Fig6Data", "fig6_data", "ResponseData", "response_data",
-           "PerturbationData", "perturbation_data", "ParametricData", "parametric_data"]
+           "PerturbationData", "perturbation_data", "ParametricData", "parametric_data",
+           "Fig12Data", "fig12_data"]
 
 
 def lqr_delay_system(V, weighting=1, params=None):
@@ -288,3 +289,35 @@ def parametric_data(gammas=(-0.5, -1.0, -2.0), speeds=np.linspace(25, 60, 50), s
             hybrid.append(math.nan)
     return ParametricData(np.array(Vs), np.array(gs), np.array(taus), np.array(omegas),
                           np.asarray(sample), np.array(hybrid))
+
+
+@dataclasses.dataclass(frozen=True)
+class Fig12Data:
+    """Fig. 12: (tau_c, omega_c) of both placement families over V, and their correlation.
+
+    ``families[sign]`` is ``(tau_c, omega_c)`` arrays over ``speeds`` (order-5 hybrid
+    prediction); ``R`` the correlation r_ab (Eq. 28) of all gains, V- first then V+,
+    with ``labels`` naming them.
+    """
+
+    speeds: list
+    families: dict
+    R: np.ndarray
+    labels: list
+
+
+def fig12_data(speeds=tuple(range(25, 36)), gamma=-1.0, params=None, order=5):
+    """Data of Fig. 12 for this companion's own placements."""
+    from .lqr import join_gain
+    from .placement import correlation_matrix
+    from .results import table10, table11
+
+    rows = table11(speeds, order=order, gains="own", gamma=gamma, airfoil=params)
+    gains = table10(speeds, gamma=gamma, airfoil=params)
+    families = {s: (np.array([r["tau_c"] for r in rows if r["case"].endswith(s)]),
+                    np.array([r["omega_c"] for r in rows if r["case"].endswith(s)]))
+                for s in "+-"}
+    ordered = ([r for r in gains if r["case"].endswith("-")]
+               + [r for r in gains if r["case"].endswith("+")])
+    R = correlation_matrix([join_gain(r["f"], r["g"]) for r in ordered])
+    return Fig12Data(list(speeds), families, R, [r["case"] for r in ordered])
