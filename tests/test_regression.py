@@ -111,3 +111,11 @@ def test_hybrid_prediction_is_close_to_the_exact_delay_margin():
         assert h["criterion"] < 1e-2
         assert abs(h["tau_c"] - x["tau_c"]) / x["tau_c"] < 1e-2, h["V"]
         assert abs(h["omega_c"] - x["omega_c"]) / x["omega_c"] < 2e-3, h["V"]
+
+
+def test_report_counts_every_published_table():
+    from airfoil_delay.regression import report
+    text = report()
+    for t in table_ids():
+        assert f"| {load_table(t)['title']} |" in text
+    assert "## Disagreements" in text and "failing |" in text

@@ -238,10 +238,15 @@ def report():
             lines.append(f"| {c.table} | `{key}` | {_fmt(c.published, c.decimals)} | "
                          f"{_fmt(c.computed, c.decimals + 3)} | {exact} | {c.status} |")
         lines += ["", "## Evidence", ""]
+        groups = {}  # one paragraph per distinct piece of evidence
         for c in bad:
             if c.erratum:
-                lines.append(f"- **{c.table}, `{c.key}`** ({c.erratum['exact_method']}): "
-                             f"{c.erratum['evidence']}")
+                text = f"({c.erratum['exact_method']}) {c.erratum['evidence']}"
+                text = text if "Not unique by construction" not in text else text.split(": correlation")[0]
+                groups.setdefault((c.table, text), []).append(c.key)
+        for (table, text), keys in groups.items():
+            shown = ", ".join(f"`{k}`" for k in keys[:6]) + (f" and {len(keys) - 6} more" if len(keys) > 6 else "")
+            lines.append(f"- **{table}**, {shown}: {text}")
     return "\n".join(lines) + "\n"
 
 
