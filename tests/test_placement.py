@@ -103,3 +103,13 @@ def test_real_poles_match_scipy_knv0_on_the_literature_example():
     # projection; both end within 1 % of the same conditioning (2.54 and 2.53 here).
     assert ours.condition == pytest.approx(cond_ref, rel=1e-2)
     np.testing.assert_allclose(np.sort(np.linalg.eigvals(A - B @ ours.G).real), np.sort(poles), rtol=1e-8)
+
+
+def test_block_correlation_and_family_agreement():
+    from airfoil_delay.placement import block_correlation, family_agreement
+    R = np.array([[1.0, 0.9, 0.5], [0.9, 1.0, 0.4], [0.5, 0.4, 1.0]])
+    assert block_correlation(R, [1, 1, -1]) == (0.9, 0.5)
+    A, B = state_space(30.0)
+    F = placement_families(A, B, paper_poles(A), n_starts=30, seed=1)
+    r, t1, t2 = family_agreement(A, B, F.plus.G, F.plus.G)
+    assert r == pytest.approx(1.0) and t1 == t2 == pytest.approx(F.tau_c["+"])

@@ -32,7 +32,7 @@ from ._validation import finite_array, finite_scalar, square_matrix
 
 __all__ = ["Placement", "Families", "placement_families", "robust_place", "place_knv0",
            "paper_poles", "perturbed_poles", "correlation", "correlation_matrix",
-           "eigenvector_condition"]
+           "eigenvector_condition", "block_correlation", "family_agreement"]
 
 _EPS = np.finfo(float).eps
 
@@ -333,3 +333,47 @@ def placement_families(A, B, poles, n_starts=40, sweeps=50, seed=0):
     return Families(best["+"][1], best["-"][1], {k: v[2] for k, v in best.items()},
                     {k: v[3] for k, v in best.items()}, omega_0,
                     {k: len(v) for k, v in found.items()})
+
+
+def block_correlation(R, groups):
+    """Smallest r_ab within a group and largest across groups (Figs. 8 and 12).
+
+    Parameters
+    ----------
+    R : (N, N) array_like
+        Correlation matrix (:func:`correlation_matrix`).
+    groups : (N,) array_like
+        A label per gain (e.g. +1 for V+, -1 for V-).
+
+    Returns
+    -------
+    within, across : float
+    """
+    R = np.asarray(R)
+    g = np.asarray(groups)
+    labels = np.unique(g)
+    within = min(R[np.ix_(g == s, g == s)].min() for s in labels)
+    across = max(R[np.ix_(g == a, g == b)].max() for a in labels for b in labels if a != b)
+    return float(within), float(across)
+
+
+def family_agreement(A, B, printed, computed):
+    """How printed gains compare with computed ones of the same family.
+
+    Parameters
+    ----------
+    A, B : arrays
+        The plant at the speed of the gains.
+    printed, computed : (m, n) arrays
+        Two gains ``G`` (``u = -G y``).
+
+    Returns
+    -------
+    r_ab : float
+        Eq. (28) between them.
+    tau_printed, tau_computed : float
+        Their exact critical delays.
+    """
+    from .delay import delay_margin_exact
+    return (correlation(printed, computed), delay_margin_exact(A, -B @ printed)[0],
+            delay_margin_exact(A, -B @ computed)[0])

@@ -434,6 +434,23 @@ class Result:
                              names=("hybrid", "exact") if self.id not in SAME_QUANTITY_REFERENCE
                              else ("library", "reference"))
 
+    def gain_agreement(self):
+        """For Tables 8 and 10: per case, r_ab (Eq. 28) between the printed and the computed
+        gain and the exact critical delay of each, as text (the gains themselves differ:
+        the placement is not unique)."""
+        from .model import state_space
+        from .placement import family_agreement
+        if self.table not in ("table8", "table10") or not self.paper_setting:
+            raise ValueError("gain_agreement compares Tables 8 and 10 in the paper's setting")
+        own = {r["case"]: join_gain(r["f"], r["g"]) for r in self.rows}
+        lines = []
+        for r in self.published():
+            A, B = state_space(float(r["case"][:-1]), _airfoil(self.setting.get("airfoil")))
+            rab, t_p, t_c = family_agreement(A, B, join_gain(r["f"], r["g"]), own[r["case"]])
+            lines.append(f"{r['case']:>4}: r_ab(printed, computed) = {rab:.5f}; exact tau_c "
+                         f"printed gain {t_p:.4f} s, computed gain {t_c:.4f} s")
+        return "\n".join(lines)
+
     def published(self):
         """The published rows this result is compared with (quotes: ``{quantity: value}``)."""
         rows = self.meta()["rows"]

@@ -226,6 +226,13 @@ class PerturbationData:
         """+1 where Delta omega_c > 0 (family V+), -1 elsewhere (V-)."""
         return np.where(self.delta_omega(kind) > 0, 1, -1)
 
+    def summary(self, kind):
+        """One line: the size and tau_c range of each group."""
+        g, tau = self.groups(kind), self.tau_c[kind]
+        parts = [f"{name}: {np.sum(g == s)} gains, tau_c {tau[g == s].min():.4f}-{tau[g == s].max():.4f} s"
+                 for s, name in ((-1, "V-"), (1, "V+")) if np.any(g == s)]
+        return f"{kind}: " + "; ".join(parts)
+
 
 def perturbation_data(V=30.0, gamma=-1.0, n=100, eps_max=1e-8, sweeps=5, seed=0, params=None):
     """Data of Figs. 7 and 8."""
@@ -255,6 +262,18 @@ class ParametricData:
     omega_c: np.ndarray
     sample: np.ndarray
     hybrid_tau: np.ndarray
+
+    def summary(self):
+        """Lines: the tau_c range per gamma, and the hybrid check on the sample."""
+        lines = [f"{self.tau_c.size} cases"]
+        for g in np.unique(self.gamma)[::-1]:
+            sel = self.gamma == g
+            lines.append(f"gamma = {g:+.1f}: tau_c from {self.tau_c[sel].min():.4f} to "
+                         f"{self.tau_c[sel].max():.4f} s")
+        rel = np.abs(self.hybrid_tau - self.tau_c[self.sample]) / self.tau_c[self.sample]
+        lines.append(f"hybrid against exact on {self.sample.size} cases: median |diff| / tau_c = "
+                     f"{np.nanmedian(rel):.1e}, max = {np.nanmax(rel):.1e}")
+        return "\n".join(lines)
 
 
 def parametric_data(gammas=(-0.5, -1.0, -2.0), speeds=np.linspace(25, 60, 50), starts=100,
