@@ -158,6 +158,10 @@ def fig11(V=30.0, airfoil=None, chi=0.01, t_end=2.0, order=6, reference=False):
     return rows
 
 
+#: Random starts and seed of the placement families (Tables 8-11, Fig. 9).
+N_STARTS, SEED = 40, 0
+
+
 @functools.lru_cache(maxsize=64)
 def _families(V, gamma, params, n_starts, seed):
     from .model import state_space
@@ -176,7 +180,7 @@ def _placement_rows(speeds, gamma, params, n_starts, seed):
     return rows
 
 
-def table8(V=30.0, gamma=-1.0, airfoil=None, n_starts=40, seed=0, reference=False):
+def table8(V=30.0, gamma=-1.0, airfoil=None, n_starts=N_STARTS, seed=SEED, reference=False):
     """Table 8: one pole-placement gain per family at one speed (Sec. 4.3, Eq. 16).
 
     The gains are converged KNV method-0 solutions from random starts (see
@@ -188,7 +192,7 @@ def table8(V=30.0, gamma=-1.0, airfoil=None, n_starts=40, seed=0, reference=Fals
     return [{k: r[k] for k in ("case", "f", "g")} for r in rows[::-1]]  # 30+ first, as printed
 
 
-def table10(speeds=tuple(range(25, 36)), gamma=-1.0, airfoil=None, n_starts=40, seed=0,
+def table10(speeds=tuple(range(25, 36)), gamma=-1.0, airfoil=None, n_starts=N_STARTS, seed=SEED,
             reference=False):
     """Table 10: the two families' gains from V = 25 to 35 m/s."""
     return _placement_rows(speeds, gamma, _airfoil(airfoil), n_starts, seed)
@@ -218,8 +222,8 @@ def _hybrid_case(V, G, params, order, reference):
             "re_minus": r.re_minus, "re_plus": r.re_plus}
 
 
-def table9(V=30.0, orders=(3, 4, 5, 6), gains="published", gamma=-1.0, airfoil=None, n_starts=40,
-           seed=0, reference=False):
+def table9(V=30.0, orders=(3, 4, 5, 6), gains="published", gamma=-1.0, airfoil=None,
+           n_starts=N_STARTS, seed=SEED, reference=False):
     """Table 9: the hybrid prediction by order for cases 30+ and 30-.
 
     ``gains="published"`` takes Table 8's printed gains as input data (the
@@ -233,7 +237,7 @@ def table9(V=30.0, orders=(3, 4, 5, 6), gains="published", gamma=-1.0, airfoil=N
 
 
 def table11(speeds=tuple(range(25, 36)), order=5, gains="published", gamma=-1.0, airfoil=None,
-            n_starts=40, seed=0, reference=False):
+            n_starts=N_STARTS, seed=SEED, reference=False):
     """Table 11: the order-5 prediction for both families from V = 25 to 35 m/s."""
     p = _airfoil(airfoil)
     cases = _gains("table10", gains, speeds, gamma, p, n_starts, seed)
@@ -260,7 +264,7 @@ def fig9(V=30.0, gamma=-1.0, airfoil=None, order=6, reference=False):
     from .model import state_space
     from .studies import fig5_data
     p = _airfoil(airfoil)
-    F = _families(float(V), gamma, p, 40, 0)
+    F = _families(float(V), gamma, p, N_STARTS, SEED)
     A, B = state_space(V, p)
     d = fig5_data(A, -B @ F.minus.G, order=order, tau_max=0.01, n_tau=1001)
     branches = d.exact if reference else d.taylor
