@@ -7,7 +7,7 @@ import scipy.linalg
 
 from airfoil_delay import design_lqr, join_gain, state_space, system_matrices
 from airfoil_delay.delay import delay_margin_exact, frequency_sweep, frontier
-from airfoil_delay.hybrid import critical_delay_hybrid
+from airfoil_delay.hybrid import critical_delay_hybrid, grid_ranges
 from airfoil_delay.published import load_table
 from airfoil_delay.spectrum import dde_roots, track_dde_roots
 from airfoil_delay.taylor import (paper_pencil, taylor_coefficients, taylor_critical_delay,
@@ -192,16 +192,79 @@ def test_hybrid_at_30_ms():
     A0, A1 = lqr_system(30.0)
     tau, omega = delay_margin_exact(A0, A1)
     r = critical_delay_hybrid(A0, A1)
-    assert r.order == 6 and r.meets_eps and r.on_frontier
+    assert r.order == 6 and r.meets_eps and r.on_frontier and r.reading == "paper"
     assert r.re_minus < 0 < r.re_plus
     assert abs(r.tau_c - tau) / tau < 1e-3 and abs(r.omega_c - omega) / omega < 1e-3
+    assert r.tau_exact == tau and r.omega_exact == omega
     assert all(c.primary for c in r.candidates[6])
-    local_max = frontier(A0, A1, np.linspace(35.0, 45.0, 2001))[0].max()
-    for p in (4, 5):  # the frontier's local maximum is below these orders' crossings
-        q = critical_delay_hybrid(A0, A1, order=p)
-        assert not q.on_frontier and math.isnan(q.criterion) and not q.meets_eps
-        assert q.tau_c > local_max
-    assert critical_delay_hybrid(A0, A1, eps=0.1).order == 3
+    for p in (4, 5):
+        paper = critical_delay_hybrid(A0, A1, order=p)
+        phase = critical_delay_hybrid(A0, A1, order=p, reading="phase")
+        # The paper's frontier reaches these orders' crossings; the phase reading's does not.
+        assert paper.on_frontier and not paper.meets_eps and paper.criterion < 0.1
+        assert not phase.on_frontier and math.isnan(phase.criterion)
+        local_max = frontier(A0, A1, np.linspace(35.0, 45.0, 2001), reading="phase")[0].max()
+        assert phase.tau_c > local_max
+        assert paper.tau_c == pytest.approx(phase.tau_c, rel=1e-12)  # the same order-p crossing
+    assert critical_delay_hybrid(A0, A1, eps=0.1).order == 4
+    assert critical_delay_hybrid(A0, A1, eps=0.1, reading="phase").order == 3
+
+
+def test_frontier_readings():
+    A0, A1 = lqr_system(30.0)
+    w = np.linspace(1.0, 120.0, 3001)
+    paper, mu = frontier(A0, A1, w)
+    phase, _ = frontier(A0, A1, w, reading="phase")
+    up = np.abs(np.angle(mu)).min(axis=-1) <= math.pi  # always: the principal branch
+    assert up.all() and np.all(np.isfinite(paper))
+    # |log mu| >= |arg mu|, and >= the phase wherever the minimiser's phase is in [0, pi]
+    assert np.all(paper >= np.abs(np.angle(mu)).min(axis=-1) / w - 1e-15)
+    tau, omega = delay_margin_exact(A0, A1)
+    t_paper = frontier(A0, A1, [omega])[0][0]
+    t_phase = frontier(A0, A1, [omega], reading="phase")[0][0]
+    assert t_paper == pytest.approx(tau, rel=1e-9) and t_phase == pytest.approx(tau, rel=1e-9)
+    assert np.max(np.abs(np.diff(paper)) / paper[:-1]) < 0.05  # continuous: no jumps
+    with pytest.raises(ValueError, match="reading must be one of"):
+        frontier(A0, A1, w, reading="modulus")
+    with pytest.raises(ValueError, match="omega .* must be > 0"):
+        frontier(A0, A1, [0.0, 1.0])
+    with pytest.raises(ValueError, match="A1 must be 4x4"):
+        frontier(A0, A1[:2, :2], w)
+    s = frequency_sweep(A0, A1, 1.0, 100.0, reading="phase")
+    assert s.reading == "phase" and s.tau_c == pytest.approx(frequency_sweep(A0, A1, 1.0, 100.0).tau_c)
+
+
+def test_hybrid_prediction_reports_the_unsafe_side():
+    """At V = 20 m/s (case 1) order 4 meets eps but lies 7.5 % above the exact margin."""
+    A0, A1 = lqr_system(20.0)
+    r = critical_delay_hybrid(A0, A1)
+    assert r.order == 4 and r.meets_eps
+    assert r.above_exact and r.gap == pytest.approx(0.0746, abs=5e-4)
+    assert "ABOVE the exact margin" in str(r) and "unsafe" in str(r)
+    safe = critical_delay_hybrid(*lqr_system(30.0))
+    assert not safe.above_exact and "below: safe side" in str(safe)
+    text = repr(r)
+    assert len(text) < 250 and "array" not in text and "candidates" not in text
+
+
+def test_grid_ranges():
+    A0, A1 = lqr_system(30.0)
+    r = critical_delay_hybrid(A0, A1, order=6, d_omega=0.0139)
+    g = grid_ranges(A0, A1, r)
+    assert g["re_minus"][0] <= r.re_minus <= 0 <= r.re_plus <= g["re_plus"][1]
+    assert g["criterion"][0] <= r.criterion <= g["criterion"][1]
+    assert g["tau_c"][0] <= r.tau_c <= g["tau_c"][1]
+    span = r.re_plus - r.re_minus  # this grid's own pair has the grid's span
+    assert g["re_span"][0] - 1e-9 <= span <= g["re_span"][1] + 1e-9
+    wide = grid_ranges(A0, A1, r, d_omega=0.0278)
+    assert wide["re_span"][0] == pytest.approx(2 * g["re_span"][0], rel=0.02)
+    spread = grid_ranges(A0, A1, r, step_spread=0.05)
+    assert spread["re_span"][1] > g["re_span"][1] > g["re_span"][0] > spread["re_span"][0]
+    off = critical_delay_hybrid(A0, A1, order=5, reading="phase")
+    with pytest.raises(ValueError, match="on the frontier"):
+        grid_ranges(A0, A1, off)
+    with pytest.raises(ValueError, match="step_spread"):
+        grid_ranges(A0, A1, r, step_spread=0.7)
 
 
 def test_hybrid_bad_input():

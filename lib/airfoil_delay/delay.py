@@ -26,12 +26,15 @@ import numpy as np
 import scipy.linalg
 from scipy.optimize import brentq
 
-from ._validation import finite_scalar, square_matrix
+from ._validation import finite_array, finite_scalar, square_matrix
 
 __all__ = ["delay_system", "FrequencySweep", "frequency_sweep", "frontier", "delay_margin_exact",
-           "characteristic_newton", "default_omega_range"]
+           "characteristic_newton", "default_omega_range", "READINGS"]
 
 _TWO_PI = 2.0 * math.pi
+
+#: The two readings of the frontier tau(omega) = min_k theta_k / omega (see :func:`frontier`).
+READINGS = ("paper", "phase")
 
 
 def delay_system(A0, A1, require_stable=True):
@@ -82,17 +85,47 @@ def _mu(A0, A1, omega):
     return np.linalg.eigvals(np.linalg.solve(M, np.broadcast_to(A1, M.shape)))
 
 
-def _theta(mu):
-    """Phase theta in [0, 2 pi) with mu = |mu| exp(j theta)."""
-    return np.mod(np.angle(mu), _TWO_PI)
+def _reading(reading):
+    if reading not in READINGS:
+        raise ValueError(f"reading must be one of {READINGS}, got {reading!r}")
+    return reading
 
 
-def frontier(A0, A1, omega, rank=None):
-    """The paper's delay-margin function tau(omega) = min_k theta_k / omega (Sec. 3.2.3).
+def _theta(mu, reading="phase"):
+    """theta_k of one eigenvalue mu_k, by the reading (see :func:`frontier`).
 
-    ``theta_k`` is the phase of the k-th non-zero eigenvalue of
-    ``(j omega I - A0)^-1 A1`` (``rank(A1)`` of them); where ``|mu_k| = 1`` the
-    point ``(tau(omega), omega)`` is a root of Eq. (24) on the imaginary axis.
+    ``"phase"``: theta in [0, 2 pi) with mu = |mu| exp(j theta). ``"paper"``: the
+    modulus |log mu| of theta = -j^-1 log(mu) (principal logarithm), which is what
+    ``min`` over the complex theta_k compares in MATLAB.
+    """
+    if reading == "phase":
+        return np.mod(np.angle(mu), _TWO_PI)
+    return np.abs(np.log(mu))
+
+
+def frontier(A0, A1, omega, rank=None, reading="paper"):
+    """The delay-margin function tau(omega) = min_k theta_k / omega of Sec. 3.2.3.
+
+    The ``mu_k`` are the ``rank(A1)`` non-zero eigenvalues of ``(j omega I - A0)^-1 A1``;
+    a root ``s = j omega`` of Eq. (24) exists for the delay tau exactly when some
+    ``mu_k = exp(j omega tau)``. The paper defines ``theta_k = -j^-1 log(mu_k)``, which
+    is complex unless ``|mu_k| = 1``; two readings of its ``min_k theta_k / omega``:
+
+    ``"paper"`` (default)
+        ``min_k |log mu_k| / omega``, the formula as printed evaluated in MATLAB,
+        whose ``min`` over complex numbers compares their moduli (principal
+        logarithm). It is continuous in omega and is the curve that reproduces the
+        criteria of Tables 3, 6, 9 and 11, hence the default of the paper's method.
+    ``"phase"``
+        ``min_k mod(arg mu_k, 2 pi) / omega``: the delay at which each eigenvalue's
+        phase would be reached, the textbook construction of the frequency sweep;
+        it jumps where a phase wraps around.
+
+    Where ``|mu_k| = 1`` (a crossing) ``|log mu_k| = |arg mu_k|``, so both readings
+    pass through every crossing whose phase ``omega tau`` lies in [0, pi] (all the
+    paper's) and give the same crossings, delay margin and, where a crossing
+    exists, the same hybrid tau_c; elsewhere ``"paper" >= "phase"``. Crossings
+    themselves (:func:`frequency_sweep`) are always located on the phase.
 
     Parameters
     ----------
@@ -101,18 +134,36 @@ def frontier(A0, A1, omega, rank=None):
         Angular frequencies, rad/s, > 0.
     rank : int, optional
         rank(A1), computed when not given.
+    reading : {"paper", "phase"}, optional
 
     Returns
     -------
     tau : ndarray, shape of ``omega``
     mu : ndarray, shape ``omega.shape + (rank,)``
         The non-zero eigenvalues, sorted by decreasing modulus (order-independent).
+
+    Examples
+    --------
+    >>> w = np.array([0.5, 1.0, 2.0])                      # x' = -x(t - tau): mu = j / omega
+    >>> frontier([[0.0]], [[-1.0]], w, reading="phase")[0].round(6).tolist()
+    [3.141593, 1.570796, 0.785398]
+    >>> frontier([[0.0]], [[-1.0]], w, reading="paper")[0].round(6).tolist()   # |ln|mu| + j pi/2|
+    [3.433863, 1.570796, 0.858466]
     """
+    A0, A1 = delay_system(A0, A1, require_stable=False)
+    omega = finite_array("omega", omega)
+    if np.any(omega <= 0):
+        raise ValueError(f"omega (angular frequency, rad/s) must be > 0, got min {omega.min()!r}")
+    return _frontier(A0, A1, omega, rank, _reading(reading))
+
+
+def _frontier(A0, A1, omega, rank=None, reading="paper"):
+    """:func:`frontier` on validated arrays (no checks: called in inner loops)."""
     omega = np.asarray(omega, dtype=float)
     r = np.linalg.matrix_rank(A1) if rank is None else rank
     mu = _mu(A0, A1, omega)
     mu = np.take_along_axis(mu, np.argsort(-np.abs(mu), axis=-1), axis=-1)[..., :r]
-    return np.min(_theta(mu), axis=-1) / omega, mu
+    return np.min(_theta(mu, reading), axis=-1) / omega, mu
 
 
 @dataclasses.dataclass(frozen=True)
@@ -124,7 +175,7 @@ class FrequencySweep:
     omega : (N,) ndarray
         The frequency grid, rad/s.
     tau : (N,) ndarray
-        The frontier tau(omega) of the paper (see :func:`frontier`).
+        The frontier tau(omega) in the chosen reading (see :func:`frontier`).
     modulus : (N, r) ndarray
         ``|mu|`` sorted decreasingly; a crossing is where a column passes 1.
     crossings : (K, 2) ndarray
@@ -135,6 +186,8 @@ class FrequencySweep:
         every delay) and its frequency.
     stable_for_all_delays : bool
         Eq. (25): ``|mu| < 1`` over the whole interval.
+    reading : str
+        The reading of ``tau`` (crossings do not depend on it).
     """
 
     omega: np.ndarray
@@ -144,9 +197,10 @@ class FrequencySweep:
     tau_c: float
     omega_c: float
     stable_for_all_delays: bool
+    reading: str = "paper"
 
 
-def frequency_sweep(A0, A1, omega_min=None, omega_max=None, n_omega=4001):
+def frequency_sweep(A0, A1, omega_min=None, omega_max=None, n_omega=4001, reading="paper"):
     """Delay margin by frequency sweep (Eqs. 22-25), vectorised over frequencies.
 
     Parameters
@@ -158,6 +212,9 @@ def frequency_sweep(A0, A1, omega_min=None, omega_max=None, n_omega=4001):
         :func:`default_omega_range`.
     n_omega : int, optional
         Grid size (crossings found on it are refined to machine precision).
+    reading : {"paper", "phase"}, optional
+        Reading of the frontier ``tau`` returned (:func:`frontier`); the crossings,
+        tau_c and omega_c are the same under both.
 
     Returns
     -------
@@ -180,9 +237,10 @@ def frequency_sweep(A0, A1, omega_min=None, omega_max=None, n_omega=4001):
     n_omega = int(n_omega)
     if n_omega < 3:
         raise ValueError(f"n_omega must be >= 3, got {n_omega}")
+    reading = _reading(reading)
     r = np.linalg.matrix_rank(A1)
     omega = np.linspace(omega_min, omega_max, n_omega)
-    tau, mu = frontier(A0, A1, omega, r)
+    tau, mu = _frontier(A0, A1, omega, r, reading)
     modulus = np.abs(mu)
     crossings = []
     for k in range(r):
@@ -202,7 +260,7 @@ def frequency_sweep(A0, A1, omega_min=None, omega_max=None, n_omega=4001):
     else:
         raise ValueError(f"the interval [{omega_min:g}, {omega_max:g}] rad/s brackets no crossing "
                          "(|mu| stays > 1 somewhere without passing 1): widen it")
-    return FrequencySweep(omega, tau, modulus, crossings, tau_c, omega_c, stable_all)
+    return FrequencySweep(omega, tau, modulus, crossings, tau_c, omega_c, stable_all, reading)
 
 
 def _det_and_gradient(A0, A1, omega, tau):

@@ -1,26 +1,35 @@
 """The paper's hybrid predictor of the critical delay (Sec. 3.2.3, Eqs. 26-27).
 
 Along the frontier ``(tau(omega), omega)`` of the frequency sweep
-(:func:`airfoil_delay.delay.frontier`), the eigenvalues of the order-p Taylor
-approximation are computed at ``tau(omega)``. The prediction is the point of the
-frontier where a primary eigenvalue's real part changes sign from negative (at
-the smaller delay tau_-) to positive (at the larger tau_+), Eq. (26), with the
-quality criterion
+(:func:`airfoil_delay.delay.frontier`, by default in the paper's reading), the
+eigenvalues of the order-p Taylor approximation are computed at ``tau(omega)``.
+The prediction is the point of the frontier where a primary eigenvalue's real part
+changes sign from negative (at the smaller delay tau_-) to positive (at the larger
+tau_+), Eq. (26), with the quality criterion
 
     |Im(lambda_i(tau(omega))) - omega| / omega < eps,                     (Eq. 27)
 
 and, with ``order=None``, the lowest order of 3..6 meeting it (as in Table 6).
 
-What is reported follows the paper's tables: ``tau_c`` is the delay of that point
-(which is where the order-p primary eigenvalue itself crosses, its own critical
-delay) and ``omega_c`` the eigenvalue's imaginary part there (Table 3 prints
-Im lambda, not the frontier's omega). The sign change is bracketed between two
-samples of the frequency grid and refined by Brent's method; ``re_minus`` and
-``re_plus`` are the real parts at the two bracketing samples, so they depend on
-the grid step ``d_omega``, as the paper's do (its grid is not given). When the
-frontier never reaches the order-p critical delay, Eq. (26) has no solution on
-it: the prediction is then the order-p crossing alone, with ``criterion``,
-``re_minus`` and ``re_plus`` undefined (nan) and ``on_frontier`` False.
+A Taylor eigenvalue depends on the delay only, so its real part changes sign
+wherever the frontier passes the order's own critical delay tau_p: every such
+point satisfies Eq. (26), and where there are several the one of smallest
+criterion is kept. What is reported follows the paper's tables: ``tau_c`` is the
+delay of that point (tau_p itself) and ``omega_c`` the eigenvalue's imaginary part
+there (Table 3 prints Im lambda, not the frontier's omega). The sign change is
+bracketed between two samples of the frequency grid and refined by Brent's method;
+``criterion`` is evaluated at the refined point, ``re_minus`` and ``re_plus`` at the
+two bracketing samples, so they depend on the grid step ``d_omega`` and origin;
+:func:`grid_ranges` gives the values a uniform grid of a given step can produce
+whatever its origin. When the frontier never reaches tau_p (possible in the
+``"phase"`` reading, whose frontier lies below the paper's), Eq. (26) has no
+solution on it: the prediction is then the order-p crossing alone, with
+``criterion``, ``re_minus`` and ``re_plus`` undefined (nan) and ``on_frontier`` False.
+
+The rule "lowest order meeting eps" does not guarantee the safe side: a prediction
+can lie above the true delay margin, where the system already flutters. Every
+:class:`HybridPrediction` therefore carries the exact margin (Chen-Gu-Nett pencil,
+:func:`airfoil_delay.delay.delay_margin_exact`) and the relative gap to it.
 
 Sinou and Chomette (2021), J. Sound Vib. 500, 116013; Sinou (2022), Sec. 3.2.3.
 """
@@ -31,11 +40,12 @@ import numpy as np
 from scipy.optimize import brentq
 
 from ._validation import finite_scalar
-from .delay import _omega_range, delay_margin_exact, delay_system, frontier
+from .delay import _frontier, _omega_range, _reading, delay_margin_exact, delay_system
 from .taylor import _order, taylor_critical_delay, taylor_eigenvalues
 from .tracking import match_to
 
-__all__ = ["Candidate", "HybridPrediction", "critical_delay_hybrid", "PAPER_ORDERS"]
+__all__ = ["Candidate", "HybridPrediction", "critical_delay_hybrid", "grid_ranges",
+           "along_frontier", "PAPER_ORDERS"]
 
 #: Orders tried, lowest first, when ``order=None`` (Table 6).
 PAPER_ORDERS = (3, 4, 5, 6)
@@ -74,7 +84,7 @@ class Candidate:
     primary: object = None
 
 
-@dataclasses.dataclass(frozen=True)
+@dataclasses.dataclass(frozen=True, repr=False)
 class HybridPrediction:
     """Result of :func:`critical_delay_hybrid`.
 
@@ -95,6 +105,28 @@ class HybridPrediction:
         ``{order: [Candidate, ...]}``: every sign change found, per order tried.
     omega, tau : ndarrays
         The frontier sampled on the frequency grid.
+    tau_exact, omega_exact : float
+        The exact delay margin and its crossing frequency (matrix-pencil method).
+    reading : str
+        The reading of the frontier (:func:`airfoil_delay.delay.frontier`).
+    d_omega : float
+        The frequency step of the grid, rad/s.
+    candidate : Candidate or None
+        The sign change reported (None when not ``on_frontier``).
+
+    Notes
+    -----
+    ``gap`` is ``(tau_c - tau_exact) / tau_exact``; ``above_exact`` says that the
+    prediction lies above the true margin (the unsafe side: the system flutters
+    from ``tau_exact`` on). ``str(prediction)`` says so in words.
+
+    Examples
+    --------
+    >>> A0 = [[0.0, 1.0], [-1.0, -0.1]]      # a lightly damped oscillator ...
+    >>> A1 = [[0.0, 0.0], [-0.5, -0.5]]      # ... under delayed PD feedback
+    >>> p = critical_delay_hybrid(A0, A1, order=6)
+    >>> round(p.tau_c, 5), round(p.tau_exact, 5), p.above_exact
+    (0.80975, 0.80998, False)
     """
 
     tau_c: float
@@ -109,6 +141,38 @@ class HybridPrediction:
     candidates: dict
     omega: np.ndarray
     tau: np.ndarray
+    tau_exact: float = math.nan
+    omega_exact: float = math.nan
+    reading: str = "paper"
+    d_omega: float = math.nan
+    candidate: object = None
+
+    @property
+    def gap(self):
+        """Relative distance to the exact margin, ``(tau_c - tau_exact) / tau_exact``."""
+        return (self.tau_c - self.tau_exact) / self.tau_exact
+
+    @property
+    def above_exact(self):
+        """True when the prediction exceeds the exact margin (unsafe side)."""
+        return bool(self.tau_c > self.tau_exact)
+
+    def __repr__(self):
+        return (f"HybridPrediction(tau_c={self.tau_c:.6g}, omega_c={self.omega_c:.6g}, "
+                f"order={self.order}, criterion={self.criterion:.3g}, meets_eps={self.meets_eps}, "
+                f"tau_exact={self.tau_exact:.6g}, gap={self.gap:+.2e}, reading={self.reading!r})")
+
+    def __str__(self):
+        crit = (f"criterion {self.criterion:.5f} {'<' if self.meets_eps else '>='} eps = {self.eps:g}"
+                if self.on_frontier else "the frontier does not reach this order's crossing")
+        head = (f"tau_c = {self.tau_c:.6f} s, omega_c = {self.omega_c:.4f} rad/s (order "
+                f"{self.order}, {crit}); exact margin {self.tau_exact:.6f} s at "
+                f"{self.omega_exact:.4f} rad/s")
+        if self.above_exact:
+            return (head + f". The prediction is ABOVE the exact margin by {100 * self.gap:+.3f} %: "
+                    f"the system flutters from {self.tau_exact:.6f} s, before the predicted delay "
+                    "(unsafe side).")
+        return head + f"; the prediction is {100 * self.gap:+.3f} % from it (below: safe side)."
 
 
 def _sign_changes(A0, A1, omega, tau, order, intervals=None):
@@ -135,10 +199,10 @@ def _sign_changes(A0, A1, omega, tau, order, intervals=None):
     return [(ks[i], a[i, j], r_lo[i, j], r_hi[i, j]) for i, j in zip(*np.nonzero(hit))]
 
 
-def _refine(A0, A1, omega, k, lam_k, order, rank):
+def _refine(A0, A1, omega, k, lam_k, order, rank, reading):
     """Brent's method on Re lambda(tau(omega)) between samples k and k+1."""
     def branch(w):
-        t, _ = frontier(A0, A1, np.array([w]), rank)
+        t, _ = _frontier(A0, A1, np.array([w]), rank, reading)
         lam = taylor_eigenvalues(A0, A1, t, order)[0]
         return t[0], match_to(np.array([lam_k]), lam[lam.imag > 0])[0]
 
@@ -148,7 +212,7 @@ def _refine(A0, A1, omega, k, lam_k, order, rank):
 
 
 def critical_delay_hybrid(A0, A1, order=None, eps=1e-2, omega_min=None, omega_max=None,
-                          d_omega=None, orders=PAPER_ORDERS, check_primary=True):
+                          d_omega=None, orders=PAPER_ORDERS, check_primary=True, reading="paper"):
     """Predict the critical delay by the paper's hybrid method (Sec. 3.2.3).
 
     Parameters
@@ -170,34 +234,41 @@ def critical_delay_hybrid(A0, A1, order=None, eps=1e-2, omega_min=None, omega_ma
     check_primary : bool, optional
         Keep only sign changes of primary eigenvalues (followed from tau = 0);
         False also accepts a secondary eigenvalue crossing the frontier.
+    reading : {"paper", "phase"}, optional
+        Reading of the frontier (:func:`airfoil_delay.delay.frontier`); ``"paper"``,
+        the default, is the method as the paper evaluates it.
 
     Returns
     -------
     HybridPrediction
+        With the exact margin beside the prediction (``tau_exact``, ``gap``).
 
     Raises
     ------
     ValueError
         On bad matrices, an unstable delay-free system, order < 1, eps <= 0, a bad
-        interval, a system stable for every delay, or when no primary eigenvalue of
-        the orders tried crosses the imaginary axis.
+        interval or step, an unknown reading, a system stable for every delay, or
+        when no primary eigenvalue of the orders tried crosses the imaginary axis.
     """
     A0, A1 = delay_system(A0, A1)
     eps = finite_scalar("eps", eps, low=0.0, low_open=True)
+    reading = _reading(reading)
     tried = [_order(order)] if order is not None else [_order(p) for p in orders]
-    if omega_min is None or omega_max is None:
-        tau_x, omega_x = delay_margin_exact(A0, A1)
-        if math.isinf(tau_x):
-            raise ValueError("the system is stable for every delay: no critical delay to predict")
-        omega_min = 0.5 * omega_x if omega_min is None else omega_min
-        omega_max = 1.5 * omega_x if omega_max is None else omega_max
+    tau_x, omega_x = delay_margin_exact(A0, A1)
+    if math.isinf(tau_x):
+        raise ValueError("the system is stable for every delay: no critical delay to predict")
+    omega_min = 0.5 * omega_x if omega_min is None else omega_min
+    omega_max = 1.5 * omega_x if omega_max is None else omega_max
     omega_min, omega_max = _omega_range(omega_min, omega_max, A0, A1)
     if d_omega is None:
         d_omega = (omega_max - omega_min) / 400
     d_omega = finite_scalar("d_omega", d_omega, low=0.0, low_open=True)
+    if (omega_max - omega_min) / d_omega > 1e7:
+        raise ValueError(f"d_omega = {d_omega:g} rad/s gives more than 1e7 samples on "
+                         f"[{omega_min:g}, {omega_max:g}] rad/s: choose a larger step")
     omega = np.arange(omega_min, omega_max + d_omega / 2, d_omega)
     rank = np.linalg.matrix_rank(A1)
-    tau, _ = frontier(A0, A1, omega, rank)
+    tau, _ = _frontier(A0, A1, omega, rank, reading)
 
     tau_max = 3.0 * max(float(tau.max()), 1e-12)
     candidates, per_order = {}, {}
@@ -211,7 +282,7 @@ def critical_delay_hybrid(A0, A1, order=None, eps=1e-2, omega_min=None, omega_ma
             intervals = None
         found = []
         for k, lam_k, r_lo, r_hi in _sign_changes(A0, A1, omega, tau, p, intervals):
-            w, t, lam = _refine(A0, A1, omega, k, lam_k, p, rank)
+            w, t, lam = _refine(A0, A1, omega, k, lam_k, p, rank, reading)
             # Primary: the sign change is the order-p primary crossing itself.
             prim = bool(abs(t - tau_p) <= 1e-8 * tau_p and abs(lam - lam_p) <= 1e-6 * abs(lam_p))
             found.append(Candidate(p, float(t), float(lam.imag), float(w), complex(lam),
@@ -219,17 +290,121 @@ def critical_delay_hybrid(A0, A1, order=None, eps=1e-2, omega_min=None, omega_ma
         candidates[p] = found
         usable = [c for c in found if c.primary or not check_primary]
         if usable:
-            best = min(usable, key=lambda c: c.criterion)
-            per_order[p] = (best.tau_c, best.omega_c, best.criterion, best.re_minus, best.re_plus, True)
+            per_order[p] = min(usable, key=lambda c: c.criterion)
         elif math.isfinite(tau_p):
-            per_order[p] = (tau_p, abs(lam_p.imag), math.nan, math.nan, math.nan, False)
-        if p in per_order and per_order[p][2] < eps:
+            per_order[p] = (tau_p, abs(lam_p.imag))
+        if isinstance(per_order.get(p), Candidate) and per_order[p].criterion < eps:
             break
     if not per_order:
         raise ValueError(f"no primary eigenvalue of orders {tried} crosses the imaginary axis for "
                          f"tau <= {tau_max:.4g} s: no critical delay to predict")
-    meeting = [p for p in per_order if per_order[p][2] < eps]
+    meeting = [p for p, c in per_order.items() if isinstance(c, Candidate) and c.criterion < eps]
     chosen = meeting[0] if meeting else max(per_order)
-    tau_c, omega_c, crit, r_lo, r_hi, on = per_order[chosen]
-    return HybridPrediction(tau_c, omega_c, chosen, crit, r_lo, r_hi, bool(crit < eps), on, eps,
-                            candidates, omega, tau)
+    c = per_order[chosen]
+    common = dict(order=chosen, eps=eps, candidates=candidates, omega=omega, tau=tau,
+                  tau_exact=float(tau_x), omega_exact=float(omega_x), reading=reading,
+                  d_omega=d_omega)
+    if isinstance(c, Candidate):
+        return HybridPrediction(c.tau_c, c.omega_c, criterion=c.criterion, re_minus=c.re_minus,
+                                re_plus=c.re_plus, meets_eps=bool(c.criterion < eps),
+                                on_frontier=True, candidate=c, **common)
+    return HybridPrediction(float(c[0]), float(c[1]), criterion=math.nan, re_minus=math.nan,
+                            re_plus=math.nan, meets_eps=False, on_frontier=False, **common)
+
+
+def along_frontier(A0, A1, candidate, omega, reading="paper"):
+    """The frontier and the candidate's Taylor eigenvalue on it, near the candidate.
+
+    Parameters
+    ----------
+    A0, A1 : (n, n) arrays (validated)
+    candidate : Candidate
+    omega : (N,) array
+        Frequencies close to ``candidate.omega_frontier`` (the eigenvalue is the one
+        nearest the candidate's at each, so keep the span small).
+    reading : {"paper", "phase"}
+
+    Returns
+    -------
+    tau : (N,) ndarray
+        The frontier tau(omega).
+    lam : (N,) complex ndarray
+        The eigenvalue of order ``candidate.order`` at tau(omega).
+    """
+    omega = np.asarray(omega, dtype=float)
+    tau, _ = _frontier(A0, A1, omega, None, _reading(reading))
+    lam = taylor_eigenvalues(A0, A1, tau, candidate.order)
+    lam = lam[np.arange(omega.size), np.argmin(np.abs(lam - candidate.eigenvalue), axis=-1)]
+    return tau, lam
+
+
+def grid_ranges(A0, A1, prediction, d_omega=None, step_spread=0.0, n=201):
+    """The values a uniform frequency grid of step ``d_omega`` can print, whatever its origin.
+
+    The criterion (Eq. 27) and the real parts of Eq. (26) are read at grid samples,
+    so a published table computed on an unstated grid can only be compared within
+    what the grid allows. A grid of step h brackets the refined sign change
+    ``omega*`` by two samples ``omega* - a`` and ``omega* - a + h``, ``0 <= a <= h``;
+    over all origins ``a`` (and steps within ``h (1 +- step_spread)``):
+
+    * ``re_minus`` and ``re_plus`` (the real parts at the samples of smaller and
+      larger delay) range from 0 to the real part one step away on their side, and
+      ``re_span``, their difference ``re_plus - re_minus``, is nearly the same for
+      every origin (the slope times h): a printed pair must fit it jointly;
+    * ``criterion``, ``tau_c`` and ``omega_c`` read at either sample range over
+      ``[omega* - h, omega* + h]``.
+
+    Parameters
+    ----------
+    A0, A1 : (n, n) array_like
+        The system of ``prediction``.
+    prediction : HybridPrediction
+        With ``on_frontier`` True.
+    d_omega : float, optional
+        The grid step h, rad/s (default: the prediction's own).
+    step_spread : float, optional
+        Relative uncertainty of h, in [0, 0.5).
+    n : int, optional
+        Samples of the bracketing interval.
+
+    Returns
+    -------
+    dict
+        ``{name: (low, high)}`` for ``tau_c``, ``omega_c``, ``criterion``,
+        ``re_minus``, ``re_plus`` and ``re_span``.
+
+    Examples
+    --------
+    >>> A0, A1 = [[0.0, 1.0], [-1.0, -0.1]], [[0.0, 0.0], [-0.5, -0.5]]
+    >>> p = critical_delay_hybrid(A0, A1, order=5, d_omega=1e-3)
+    >>> r = grid_ranges(A0, A1, p)
+    >>> r["re_minus"][1] == 0.0 < r["re_plus"][1], r["re_span"][0] > 0
+    (True, True)
+    """
+    A0, A1 = delay_system(A0, A1)
+    if not isinstance(prediction, HybridPrediction) or prediction.candidate is None:
+        raise ValueError("prediction must be a HybridPrediction on the frontier (on_frontier True)")
+    h = prediction.d_omega if d_omega is None else finite_scalar("d_omega", d_omega, low=0.0,
+                                                                  low_open=True)
+    delta = finite_scalar("step_spread", step_spread, low=0.0, high=0.5, high_open=True)
+    c = prediction.candidate
+    h_max = h * (1.0 + delta)
+    u = np.linspace(-h_max, h_max, int(n) | 1)  # odd: u = 0 is a sample
+    w = c.omega_frontier + u
+    if w[0] <= 0:
+        raise ValueError(f"d_omega = {h:g} rad/s reaches omega <= 0 around {c.omega_frontier:g} rad/s")
+    tau, lam = along_frontier(A0, A1, c, w, prediction.reading)
+    crit = np.abs(lam.imag - w) / w
+    re = lam.real
+    # The sample of smaller delay is on the side where Re < 0 (Re grows with tau).
+    side = -1.0 if np.mean(re[u < 0]) < np.mean(re[u > 0]) else 1.0
+    a = np.linspace(0.0, 1.0, 51)[:, None] * np.array([h * (1 - delta), h, h_max])
+    steps = a[-1]
+    r_minus = np.interp(side * a, u, re)             # the sample a below omega* (on the Re < 0 side)
+    r_plus = np.interp(-side * (steps - a), u, re)   # its neighbour one step further
+    return {"tau_c": (float(tau.min()), float(tau.max())),
+            "omega_c": (float(lam.imag.min()), float(lam.imag.max())),
+            "criterion": (float(crit.min()), float(crit.max())),
+            "re_minus": (float(min(r_minus.min(), 0.0)), 0.0),
+            "re_plus": (0.0, float(max(r_plus.max(), 0.0))),
+            "re_span": (float((r_plus - r_minus).min()), float((r_plus - r_minus).max()))}
