@@ -8,8 +8,10 @@ import math
 import numpy as np
 import pytest
 
+from airfoil_delay.errata import UNREVIEWED, owner
 from airfoil_delay.published import flatten, load_table, published_numbers, table_ids
-from airfoil_delay.regression import FAILING, compare_rows, format_checks, load_errata, tolerance
+from airfoil_delay.regression import (CLASSES, FAILING, GRID_COLUMNS, compare_rows, count_classes,
+                                      format_checks, load_errata, tolerance)
 from airfoil_delay.results import ISSUE_OF, RESULTS, SAME_QUANTITY_REFERENCE, reproduce
 
 ERRATA = load_errata()
@@ -24,7 +26,7 @@ def test_published_numbers_match_or_are_errata(result):
     checks = result.checks()
     failing = [c for c in checks if c.status in FAILING]
     assert not failing, "\n" + format_checks(failing, show="all")
-    assert any(c.status in ("match", "erratum") for c in checks)
+    assert checks and all(c.klass in CLASSES for c in checks)
 
 
 def test_library_agrees_with_the_independent_reference(result):
@@ -50,12 +52,12 @@ def test_each_erratum_is_consistent(key):
     num = published[number]
     assert e["published"] == num.value
     assert len(e["evidence"]) > 40 and e["exact_method"]
+    assert not e["evidence"].startswith(UNREVIEWED), "an erratum accuses the paper: write why"
     # The listed computed value differs from the published one beyond rounding (or is
-    # null: the quantity does not exist) ...
-    assert e["computed"] is None or abs(e["computed"] - num.value) > tolerance(num.decimals)
-    result_id = next((r for r, (t, _) in RESULTS.items() if t == table), None)
-    if result_id is None:
-        pytest.skip(f"{table} is not reproduced yet (issue {ISSUE_OF.get(table)})")
+    # null: the quantity does not exist); grid-read numbers are judged on their range.
+    if number.rpartition(" | ")[2] not in GRID_COLUMNS:
+        assert e["computed"] is None or abs(e["computed"] - num.value) > tolerance(num.decimals)
+    result_id = owner(table, number)
     if e["exact"] is None:
         assert e["exact_method"].startswith("none")
         return
@@ -84,11 +86,66 @@ def test_statuses():
          "exact": 4.927072, "exact_method": "x", "evidence": "y"}
     errata = {("table2", "V=30 | f[1,1]"): e}
     assert _synthetic(4.92, 4.924, {}).status == "match"
+    assert _synthetic(4.92, 4.924, {}).klass == "printed precision"
     assert _synthetic(4.92, 4.926, {}).status == "mismatch"
     assert _synthetic(4.92, 4.9271, errata).status == "erratum"
     assert _synthetic(4.92, 4.9200, errata).status == "stale erratum"
     assert _synthetic(4.92, 4.9400, errata).status == "drifted erratum"
-    assert set(FAILING) == {"mismatch", "stale erratum", "drifted erratum"}
+    assert set(FAILING) == {"mismatch", "stale erratum", "drifted erratum", "pending"}
+
+
+def _grid_row(criterion=0.01, re_minus=-0.001, re_plus=0.002):
+    """Table 3's order-3 row, computed, with a synthetic grid range."""
+    row = {"order": 3, "tau_c": 0.027, "omega_c": 38.29, "criterion": criterion,
+           "re_minus": re_minus, "re_plus": re_plus,
+           "grid": {"tau_c": [0.0269, 0.0271], "omega_c": [38.28, 38.30],
+                    "criterion": [0.3260, 0.3264], "re_minus": [-0.0013, 0.0], "re_plus": [0.0, 0.0013],
+                    "re_span": [0.00120, 0.00128]}}
+    return {c.key: c for c in compare_rows("table3", [row], {})}
+
+
+def test_grid_columns_are_compared_with_the_grid_range_only():
+    checks = _grid_row()
+    # published 0.32620 is inside [0.3260, 0.3264] although the computed value is far off
+    assert checks["order=3 | criterion"].klass == "tolerance"
+    assert checks["order=3 | criterion"].rule == "grid"
+    # published pair (-0.00044, 0.00080): inside the ranges, span 0.00124 fits
+    assert checks["order=3 | re_minus"].klass == "tolerance"
+    assert checks["order=3 | re_plus"].klass == "tolerance"
+    assert checks["order=3 | tau_c"].klass == "printed precision"
+
+
+def test_a_pair_must_fit_the_grid_jointly():
+    row = _grid_row()
+    assert row["order=3 | re_minus"].status == "match"
+    narrow = {"order": 3, "tau_c": 0.027, "omega_c": 38.29, "criterion": 0.3262, "re_minus": -1e-4,
+              "re_plus": 1e-4, "grid": {"criterion": [0.3260, 0.3264], "re_minus": [-0.0013, 0.0],
+                                        "re_plus": [0.0, 0.0013], "re_span": [0.00200, 0.00210]}}
+    checks = {c.key: c for c in compare_rows("table3", [narrow], {})}
+    # each value is within its own range, but their span 0.00124 is not the grid's
+    assert checks["order=3 | re_minus"].status == "mismatch"
+    assert checks["order=3 | re_plus"].status == "mismatch"
+    no_grid = {k: v for k, v in narrow.items() if k != "grid"}
+    checks = {c.key: c for c in compare_rows("table3", [no_grid], {})}
+    assert checks["order=3 | criterion"].status == "mismatch"  # never by side of eps
+
+
+def test_tau_c_falls_back_to_the_grid_range():
+    row = {"order": 4, "tau_c": 0.02816, "omega_c": 38.61, "criterion": 0.07778, "re_minus": -1e-4,
+           "re_plus": 1e-4, "grid": {"tau_c": [0.02804, 0.02816], "omega_c": [38.61, 38.61]}}
+    checks = {c.key: c for c in compare_rows("table3", [row], {})}
+    assert checks["order=4 | tau_c"].klass == "tolerance"  # 0.0281 in the grid's range
+    row["grid"]["tau_c"] = [0.028156, 0.02816]
+    checks = {c.key: c for c in compare_rows("table3", [row], {})}
+    assert checks["order=4 | tau_c"].status == "mismatch"
+
+
+def test_counts_add_up():
+    checks = reproduce("table6").checks()
+    n = count_classes(checks)
+    assert sum(n.values()) == len(checks) == 216
+    assert n["sign"] == 0 and n["input"] == 0
+    assert all(c.klass == "input" for c in reproduce("table7").checks())
 
 
 def test_tolerance_is_half_a_unit_of_the_last_digit():
@@ -97,10 +154,10 @@ def test_tolerance_is_half_a_unit_of_the_last_digit():
     assert tolerance(0) == pytest.approx(0.5)
 
 
-def test_pending_numbers_are_reported_not_failed():
+def test_a_published_number_with_nothing_computed_fails():
     checks = compare_rows("table3", [])
     assert checks and all(c.status == "pending" for c in checks)
-    assert np.isnan(checks[0].computed)
+    assert "pending" in FAILING and np.isnan(checks[0].computed)
 
 
 def test_hybrid_prediction_is_close_to_the_exact_delay_margin():
@@ -108,9 +165,24 @@ def test_hybrid_prediction_is_close_to_the_exact_delay_margin():
     hybrid = reproduce("table6").rows
     exact = reproduce("table6", reference=True).rows
     for h, x in zip(hybrid, exact):
-        assert h["criterion"] < 1e-2
+        assert min(h["criterion"], h["grid"]["criterion"][0]) < 1e-2  # on the paper's grid
         assert abs(h["tau_c"] - x["tau_c"]) / x["tau_c"] < 1e-2, h["V"]
         assert abs(h["omega_c"] - x["omega_c"]) / x["omega_c"] < 2e-3, h["V"]
+        assert h["tau_exact"] == pytest.approx(x["tau_c"], rel=1e-12)
+        assert h["gap"] == pytest.approx((h["tau_c"] - x["tau_c"]) / x["tau_c"], rel=1e-9)
+
+
+def test_paper_reading_gives_table_3_and_the_order_of_table_6():
+    """The paper's reading of tau(omega): Table 3's criteria within 2 % (orders 3-5) and
+    10 % (order 6) at the refined crossing, and order 5 chosen at V = 45 m/s (Table 6)."""
+    rows = {r["order"]: r for r in reproduce("table3").rows}
+    printed = {r["order"]: r for r in load_table("table3")["rows"]}
+    for p, rel in ((3, 0.02), (4, 0.02), (5, 0.02), (6, 0.10)):
+        assert rows[p]["criterion"] == pytest.approx(printed[p]["criterion"], rel=rel), p
+    t6 = {r["V"]: r for r in reproduce("table6").rows}
+    assert t6[45]["order"] == 5
+    phase = {r["order"]: r for r in reproduce("table3", reading="phase").rows}
+    assert math.isnan(phase[4]["criterion"]) and math.isnan(phase[5]["criterion"])
 
 
 def test_report_counts_every_published_table():

@@ -1,4 +1,5 @@
 import json
+import shutil
 
 import pytest
 
@@ -26,10 +27,12 @@ def test_other_settings_do_not_touch_the_paper_outputs(tmp_path):
     assert body["setting"]["V"] == 35.0 and body["paper_setting"] is False
 
 
-def test_saved_rows_are_stable_and_relative():
+def test_saved_rows_are_stable_and_relative(tmp_path, monkeypatch):
+    shutil.copytree(project_root() / "data" / "published", tmp_path / "data" / "published")
+    monkeypatch.setenv("AIRFOIL_DELAY_ROOT", str(tmp_path))  # the checkout stays untouched
     path = reproduce("table2").save()
     assert path == "data/computed/table2.json"
-    body = json.loads((project_root() / path).read_text())
+    body = json.loads((tmp_path / path).read_text())
     assert body["rows"][0]["f"][1][1] == pytest.approx(4.92707, abs=1e-5)
 
 

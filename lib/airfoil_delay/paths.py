@@ -11,7 +11,7 @@ import os
 from pathlib import Path
 
 __all__ = ["project_root", "published_dir", "computed_dir", "figures_dir", "errata_path",
-           "output_dir", "relative", "absolute"]
+           "output_dir", "relative", "absolute", "write_atomic"]
 
 
 def _is_root(path):
@@ -93,3 +93,13 @@ def relative(path):
 def absolute(relative_path):
     """The absolute path of a path given relative to the project root."""
     return project_root() / relative_path
+
+
+def write_atomic(path, text):
+    """Write ``text`` to ``path`` through a temporary file and a rename, so that an
+    interrupted run leaves the old file or the new one, never half of one."""
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(text, encoding="utf-8")
+    os.replace(tmp, path)
+    return path

@@ -1,11 +1,27 @@
 """Compare computed numbers with the published ones, against the errata.
 
-A computed number *matches* when it is within half a unit of the last printed
-digit of the published one. A number that does not match must be listed in
-``data/errata.json`` with the published value, the computed value, an exact value
-from an independent method and the evidence; an erratum whose number now matches
-is *stale*, and one whose computed value has moved is *drifted*. Both fail the
-regression test, as does any unlisted mismatch.
+Every published number falls in one class:
+
+* **printed precision**: the computed value is within half a unit of its last
+  printed digit;
+* **tolerance**: the published number depends on something the paper does not
+  give, and lies within the stated range of what it could be: the real parts of
+  Eq. (26) and the criterion of Eq. (27), read on the paper's frequency grid
+  (``rule="grid"``: the range a uniform grid of the step the paper's numbers imply
+  can print, whatever its origin, :func:`airfoil_delay.hybrid.grid_ranges`), tau_c
+  and omega_c read there when they miss the printed precision, and approximate
+  quotes of the text (``rule="around"``);
+* **sign**: a statement of the text that is only a sign (Delta omega_c > 0);
+* **erratum**: a disagreement listed in ``data/errata.json`` with published,
+  computed and independent exact values and its evidence;
+* **input**: Tables 1 and 7, the parameters the computation starts from (checked
+  equal to the library's, not counted as reproduced).
+
+Failing statuses: a disagreement not listed (``mismatch``), a listed one that now
+agrees (``stale erratum``) or whose computed value moved (``drifted erratum``), and
+a published number with nothing computed for it (``pending``). Errata are never
+written by the tests; :mod:`airfoil_delay.errata` rewrites them on request and
+prints what changed.
 """
 import dataclasses
 import json
@@ -13,28 +29,38 @@ import math
 
 import numpy as np
 
-from .paths import computed_dir, errata_path, relative
-from .published import flatten, load_table, published_numbers, table_ids
+from .paths import computed_dir, errata_path, relative, write_atomic
+from .published import flatten, load_table, published_numbers, row_label, table_ids
 
-__all__ = ["Check", "load_errata", "compare_rows", "format_checks", "FAILING", "tolerance",
-           "report", "RESULT_TITLES"]
+__all__ = ["Check", "load_errata", "compare_rows", "format_checks", "FAILING", "CLASSES",
+           "INPUT_TABLES", "tolerance", "report", "RESULT_TITLES", "count_classes"]
 
 #: Statuses that fail the regression test.
-FAILING = ("mismatch", "stale erratum", "drifted erratum")
+FAILING = ("mismatch", "stale erratum", "drifted erratum", "pending")
 
-#: Columns compared for what the method uses them for, not at printed precision,
-#: because their printed values depend on the paper's frequency grid, which it does
-#: not give: re_minus and re_plus are real parts at the two grid samples bracketing
-#: the sign change (so only their signs, Eq. 26, are meaningful), and the criterion
-#: of Eq. (27) is evaluated at a grid sample. The paper itself prints different
-#: values for the same case (V = 30 m/s, order 6: criterion 0.00144 and
-#: re_minus -0.00131 in Table 3, 0.00143 and -0.00054 in Table 6).
-QUALITATIVE = {
-    "re_minus": ("sign", "negative, as Eq. (26) requires"),
-    "re_plus": ("sign", "positive, as Eq. (26) requires"),
-    "criterion": ("eps", "on the same side of eps = 1e-2 (Eq. 27)"),
+#: The classes every published number is counted in, in this order.
+CLASSES = ("printed precision", "tolerance", "sign", "erratum", "input")
+
+#: Published tables that are the computation's inputs, not results.
+INPUT_TABLES = ("table1", "table7")
+
+#: Columns read on the paper's (unstated) frequency grid: compared with the range of
+#: the grid (``grid`` in the computed row) only.
+GRID_COLUMNS = ("criterion", "re_minus", "re_plus")
+#: Columns compared at printed precision first, then with the grid's range.
+GRID_FALLBACK = ("tau_c", "omega_c")
+
+#: Quotes of the text compared otherwise than at printed precision, with why.
+TEXT_RULES = {
+    "fig7_tau_c_group_minus": ("around", 0.00125, "'around 0.0075 s and 0.0175 s': both centres are "
+                               "multiples of 0.0025 s, so 'around' is read as half that step"),
+    "fig7_tau_c_group_plus": ("around", 0.00125, "'around 0.0075 s and 0.0175 s': both centres are "
+                              "multiples of 0.0025 s, so 'around' is read as half that step"),
+    "fig7_sign_delta_omega_group_0075": ("sign", None, "a sign statement of the text"),
+    "fig7_sign_delta_omega_group_0175": ("sign", None, "a sign statement of the text"),
+    "sign_delta_omega_30plus": ("sign", None, "a sign statement of the text"),
+    "sign_delta_omega_30minus": ("sign", None, "a sign statement of the text"),
 }
-EPS = 1e-2
 
 
 def tolerance(decimals):
@@ -47,7 +73,9 @@ class Check:
     """One published number against its computed value.
 
     ``status`` is ``match``, ``erratum`` (a listed disagreement that still holds),
-    ``mismatch``, ``stale erratum``, ``drifted erratum`` or ``pending`` (not computed).
+    ``mismatch``, ``stale erratum``, ``drifted erratum`` or ``pending`` (nothing
+    computed); ``rule`` says how it was compared (``precision``, ``grid``,
+    ``around``, ``sign``) and ``note`` the range allowed when not at precision.
     """
 
     table: str
@@ -58,10 +86,22 @@ class Check:
     status: str
     erratum: dict = None
     rule: str = "precision"
+    note: str = ""
 
     @property
     def difference(self):
         return self.computed - self.published
+
+    @property
+    def klass(self):
+        """One of :data:`CLASSES` for a passing check, else the failing status."""
+        if self.status == "erratum":
+            return "erratum"
+        if self.status != "match":
+            return self.status
+        if self.table in INPUT_TABLES:
+            return "input"
+        return {"precision": "printed precision", "sign": "sign"}.get(self.rule, "tolerance")
 
 
 def load_errata():
@@ -77,34 +117,48 @@ def load_errata():
     return out
 
 
-def _rule(key):
-    column = key.rsplit(" | ", 1)[-1]
-    return QUALITATIVE.get(column, ("precision",))[0]
+def _in(x, lo, hi, tol):
+    return lo - tol <= x <= hi + tol
 
 
-def _equal(a, b, decimals, rule="precision"):
+def _grid_verdict(column, pub, grid, decimals):
+    """Whether published ``pub[column]`` is one the grid can print; and the range, as text."""
+    if grid is None or column not in grid:
+        return False, "no grid range (the prediction has no frontier crossing)"
+    lo, hi = grid[column]
+    tol = tolerance(decimals)
+    ok = _in(pub[column], lo, hi, tol)
+    note = f"[{lo:.{decimals + 1}f}, {hi:.{decimals + 1}f}]"
+    if column in ("re_minus", "re_plus") and "re_span" in grid:  # the pair must fit jointly
+        s_lo, s_hi = grid["re_span"]
+        ok = ok and _in(pub["re_plus"] - pub["re_minus"], s_lo, s_hi, 2 * tol)
+        note += f", pair span re_plus - re_minus in [{s_lo:.{decimals + 1}f}, {s_hi:.{decimals + 1}f}]"
+    return ok, note
+
+
+def _equal(a, b, decimals, rule="precision", tol=None):
     """Whether computed ``a`` agrees with published ``b`` under ``rule``."""
     if math.isnan(a) or math.isnan(b):
         return math.isnan(a) and math.isnan(b)
     if rule == "sign":
         return np.sign(a) == np.sign(b)
-    if rule == "eps":
-        return (a < EPS) == (b < EPS)
     if math.isinf(a) or math.isinf(b):
         return a == b
-    return abs(a - b) <= tolerance(decimals)
+    return abs(a - b) <= (tolerance(decimals) if tol is None else tol)
 
 
 def _same_computed(c, listed, decimals):
     """Whether today's computed value is the one an erratum lists (nan listed as null)."""
     if listed is None:
         return math.isnan(c)
-    return not math.isnan(c) and abs(c - listed) <= tolerance(decimals + 2)
+    return not math.isnan(c) and abs(c - listed) <= tolerance(decimals + 3)
 
 
 def compare_rows(table, rows, errata=None):
     """Check every published number of ``table`` against computed ``rows``.
 
+    Computed rows of the hybrid tables may carry ``grid``, the ranges of
+    :func:`airfoil_delay.hybrid.grid_ranges` at the paper's grid step.
     Published numbers with no computed counterpart are ``pending``.
 
     Returns
@@ -112,7 +166,10 @@ def compare_rows(table, rows, errata=None):
     list of Check
     """
     errata = load_errata() if errata is None else errata
-    computed = flatten(load_table(table), rows)
+    meta = load_table(table)
+    computed = flatten(meta, rows)
+    pub_rows = {row_label(meta, r): r for r in meta["rows"]}
+    grids = {row_label(meta, r): r.get("grid") for r in rows}
     checks = []
     for key, num in published_numbers(table).items():
         e = errata.get((table, key))
@@ -120,8 +177,22 @@ def compare_rows(table, rows, errata=None):
             checks.append(Check(table, key, num.value, math.nan, num.decimals, "pending", e))
             continue
         c = computed[key][0]
-        rule = _rule(key) if table != "text" else "precision"
-        if _equal(c, num.value, num.decimals, rule):
+        label, _, column = key.rpartition(" | ")
+        rule, note = "precision", ""
+        if table == "text" and label in TEXT_RULES:
+            rule, tol, note = TEXT_RULES[label]
+            ok = _equal(c, num.value, num.decimals, rule, tol)
+            if rule == "around":
+                note = f"within {tol:g} ({note})"
+        elif column in GRID_COLUMNS:
+            rule = "grid"
+            ok, note = _grid_verdict(column, pub_rows[label], grids.get(label), num.decimals)
+        else:
+            ok = _equal(c, num.value, num.decimals)
+            if not ok and column in GRID_FALLBACK and grids.get(label):
+                ok, note = _grid_verdict(column, pub_rows[label], grids[label], num.decimals)
+                rule = "grid" if ok else "precision"
+        if ok:
             status = "stale erratum" if e else "match"
         elif e is None:
             status = "mismatch"
@@ -129,37 +200,46 @@ def compare_rows(table, rows, errata=None):
             status = "erratum"
         else:
             status = "drifted erratum"
-        checks.append(Check(table, key, num.value, c, num.decimals, status, e, rule))
+        checks.append(Check(table, key, num.value, c, num.decimals, status, e, rule, note))
     return checks
+
+
+def count_classes(checks):
+    """``{class: count}`` over :data:`CLASSES`, then any failing status present."""
+    counts = {k: 0 for k in CLASSES}
+    for c in checks:
+        counts[c.klass] = counts.get(c.klass, 0) + 1
+    return counts
 
 
 def _fmt(x, d):
     return "-" if math.isnan(x) else f"{x:.{d}f}"
 
 
+def _summary(counts):
+    total = sum(counts.values())
+    parts = [f"{counts[k]} {k}" for k in CLASSES if counts.get(k)]
+    parts += [f"{n} {k}" for k, n in counts.items() if k not in CLASSES and n]
+    return f"{total} published numbers: " + ", ".join(parts)
+
+
 def format_checks(checks, show="differences"):
-    """Counts by status, then a line per number (``show="all"``) or per difference.
+    """Counts by class, then a line per number (``show="all"``) or per number not
+    matched at printed precision.
 
     Numbers are printed at the paper's precision; the difference at two digits more.
     """
-    counts = {}
-    for c in checks:
-        counts[c.status] = counts.get(c.status, 0) + 1
-    done = [c for c in checks if c.status != "pending"]
-    agree = sum(c.status == "match" for c in done)
-    qual = sum(c.status == "match" and c.rule != "precision" for c in done)
-    lines = [f"{agree} of {len(done)} published numbers match at printed precision"
-             + (f" ({qual} of them, grid-dependent, by sign or side of eps)" if qual else "")
-             + "".join(f"; {n} {s}" for s, n in sorted(counts.items()) if s != "match")]
-    listed = checks if show == "all" else [c for c in checks if c.status not in ("match", "pending")]
+    lines = [_summary(count_classes(checks))]
+    listed = checks if show == "all" else [c for c in checks
+                                           if c.klass not in ("printed precision", "input")]
     if listed:
         width = max(len(c.key) for c in listed)
-        lines.append(f"{'number':<{width}}  {'published':>10}  {'computed':>10}  {'difference':>11}  status")
+        lines.append(f"{'number':<{width}}  {'published':>10}  {'computed':>10}  {'difference':>11}  class")
         for c in listed:
             diff = "-" if math.isnan(c.difference) else f"{c.difference:+.{c.decimals + 2}f}"
-            tag = "" if c.rule == "precision" else f" ({c.rule})"
+            tag = "" if c.rule == "precision" else f" ({c.rule}{': ' + c.note if c.note else ''})"
             lines.append(f"{c.key:<{width}}  {_fmt(c.published, c.decimals):>10}  "
-                         f"{_fmt(c.computed, c.decimals):>10}  {diff:>11}  {c.status}{tag}")
+                         f"{_fmt(c.computed, c.decimals):>10}  {diff:>11}  {c.klass}{tag}")
     return "\n".join(lines)
 
 
@@ -205,28 +285,52 @@ def _saved_checks(errata):
 
 
 def report():
-    """Markdown report: per published table, how many numbers match, and which do not.
+    """Markdown report: per published table, its numbers by class, and every erratum.
 
     Built from what the notebooks saved in ``data/computed`` (run ``make figures``).
     """
     errata = load_errata()
+    all_checks = _saved_checks(errata)
+    head = ["printed precision", "tolerance", "sign", "erratum", "input"]
     lines = ["# Reproduction report", "",
              "Generated by `make figures` from `data/computed/` (what the notebooks computed) "
              "and `data/published/` (the paper's numbers); do not edit by hand.", "",
-             "A number matches when it is within half a unit of its last printed digit. "
-             "Errata are the disagreements listed, with evidence, in `data/errata.json`.", "",
-             "| published table | numbers | computed | match | errata | failing |",
-             "|---|---:|---:|---:|---:|---:|"]
-    all_checks = _saved_checks(errata)
+             "Every published number is in one class: matched at its **printed precision** "
+             "(within half a unit of its last digit); matched within a stated **tolerance** "
+             "(numbers read on the paper's unstated frequency grid, compared with the range a "
+             "grid of the step the paper's own numbers imply can print, and approximate quotes); "
+             "checked by **sign** only (statements of the text that are signs); listed as an "
+             "**erratum** in `data/errata.json` with evidence; or an **input** of the "
+             "computation (Tables 1 and 7). `failing` counts numbers that fail the regression "
+             "(unlisted disagreements, stale or drifted errata, numbers with nothing computed).", "",
+             "| published table | numbers | printed precision | tolerance | sign | errata | inputs | failing |",
+             "|---|---:|---:|---:|---:|---:|---:|---:|"]
+    total = {k: 0 for k in head + ["failing", "numbers"]}
     for t, checks in all_checks.items():
-        meta = load_table(t)
-        done = [c for c in checks if c.status != "pending"]
-        lines.append(f"| {meta['title']} | {len(checks)} | {len(done)} | "
-                     f"{sum(c.status == 'match' for c in done)} | "
-                     f"{sum(c.status == 'erratum' for c in done)} | "
-                     f"{sum(c.status in FAILING for c in done)} |")
+        n = count_classes(checks)
+        failing = sum(v for k, v in n.items() if k not in CLASSES)
+        row = [n["printed precision"], n["tolerance"], n["sign"], n["erratum"], n["input"]]
+        for k, v in zip(head, row):
+            total[k] += v
+        total["failing"] += failing
+        total["numbers"] += len(checks)
+        lines.append(f"| {load_table(t)['title']} | {len(checks)} | "
+                     + " | ".join(str(v) for v in row) + f" | {failing} |")
+    lines.append(f"| **all** | **{total['numbers']}** | "
+                 + " | ".join(f"**{total[k]}**" for k in head) + f" | **{total['failing']}** |")
+    tol = [c for checks in all_checks.values() for c in checks if c.klass == "tolerance"]
+    lines += ["", "## Matched within a tolerance", ""]
+    by_rule = {}
+    for c in tol:
+        by_rule.setdefault((c.table, c.rule), []).append(c)
+    for (table, rule), cs in by_rule.items():
+        what = ("published value inside the range a uniform frequency grid of the paper's step "
+                "prints for some origin (`airfoil_delay.paper_grid`)" if rule == "grid"
+                else cs[0].note)
+        lines.append(f"- **{table}**, {len(cs)} numbers ({rule}): {what}.")
     lines += ["", "## Disagreements", ""]
-    bad = [c for checks in all_checks.values() for c in checks if c.status not in ("match", "pending")]
+    bad = [c for checks in all_checks.values() for c in checks
+           if c.klass not in ("printed precision", "tolerance", "sign", "input")]
     if not bad:
         lines.append("None.")
     else:
@@ -251,8 +355,7 @@ def report():
 
 
 def main():  # pragma: no cover - exercised by make figures
-    path = computed_dir() / "reproduction.md"
-    path.write_text(report(), encoding="utf-8")
+    path = write_atomic(computed_dir() / "reproduction.md", report())
     print(f"wrote {relative(path)}")
 
 

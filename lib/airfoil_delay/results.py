@@ -18,12 +18,14 @@ import numpy as np
 
 from . import reference as ref
 from .delay import delay_margin_exact
-from .hybrid import critical_delay_hybrid
+from .hybrid import critical_delay_hybrid, grid_ranges
 from .lqr import LQR_CASES, design_lqr, join_gain, split_gain
-from .model import eigenvalues, flutter_speed, frequency_crossing
+from .model import eigenvalues, flutter_speed, frequency_crossing, state_space
+from .paper_grid import PAPER_D_OMEGA, STEP_SPREAD
 from .parameters import AirfoilParameters
-from .paths import output_dir, relative
+from .paths import output_dir, relative, write_atomic
 from .published import load_table
+from .regression import compare_rows, format_checks
 from .tracking import match_to
 
 __all__ = ["Result", "reproduce", "RESULTS", "ISSUE_OF"]
@@ -90,42 +92,57 @@ def table7(reference=False):
             for c, w in LQR_CASES.items()]
 
 
+def _prediction_row(A0, A1, order, eps, d_omega, reading):
+    """One row of Tables 3, 6, 9, 11: the hybrid prediction, the grid's ranges, the exact margin.
+
+    ``grid`` holds what a uniform grid of step ``d_omega`` (the paper's, inferred in
+    :mod:`airfoil_delay.paper_grid`) can print for the grid-read columns; ``gap`` is
+    the prediction's relative distance to the exact margin (positive: unsafe side).
+    """
+    r = critical_delay_hybrid(A0, A1, order=order, eps=eps, d_omega=d_omega, reading=reading)
+    row = {"order": r.order, "tau_c": r.tau_c, "omega_c": r.omega_c, "criterion": r.criterion,
+           "re_minus": r.re_minus, "re_plus": r.re_plus, "tau_exact": r.tau_exact,
+           "omega_exact": r.omega_exact, "gap": r.gap}
+    if r.on_frontier:
+        ranges = grid_ranges(A0, A1, r, step_spread=STEP_SPREAD)
+        row["grid"] = {k: list(v) for k, v in ranges.items()}
+    return row
+
+
 @functools.lru_cache(maxsize=512)
-def _hybrid_row(V, weighting, params, order, eps, d_omega, reference):
+def _hybrid_row(V, weighting, params, order, eps, d_omega, reading, reference):
     """One LQR case of Tables 3 and 6: the hybrid prediction (or the exact margin)."""
     d = design_lqr(V, weighting, params)
     A0, A1 = d.A, -d.B @ d.G
     if reference:  # the true delay margin: an independent value of tau_c and omega_c
         tau_c, omega_c = delay_margin_exact(A0, A1)
         return {"tau_c": tau_c, "omega_c": omega_c}
-    r = critical_delay_hybrid(A0, A1, order=order, eps=eps, d_omega=d_omega)
-    return {"order": r.order, "tau_c": r.tau_c, "omega_c": r.omega_c, "criterion": r.criterion,
-            "re_minus": r.re_minus, "re_plus": r.re_plus}
+    return _prediction_row(A0, A1, order, eps, d_omega, reading)
 
 
-def table3(V=30.0, weighting=1, airfoil=None, orders=(3, 4, 5, 6), eps=1e-2, d_omega=None,
-           reference=False):
+def table3(V=30.0, weighting=1, airfoil=None, orders=(3, 4, 5, 6), eps=1e-2,
+           d_omega=PAPER_D_OMEGA["table3"], reading="paper", reference=False):
     """Table 3: the hybrid prediction for each Taylor order at one speed (Sec. 4.1)."""
     p = _airfoil(airfoil)
-    return [{**_hybrid_row(float(V), weighting, p, int(k), eps, d_omega, reference), "order": int(k)}
-            for k in orders]
+    return [{**_hybrid_row(float(V), weighting, p, int(k), eps, d_omega, reading, reference),
+             "order": int(k)} for k in orders]
 
 
-def table6(speeds=PAPER_SPEEDS, weighting=1, airfoil=None, eps=1e-2, d_omega=None,
-           reference=False):
+def table6(speeds=PAPER_SPEEDS, weighting=1, airfoil=None, eps=1e-2,
+           d_omega=PAPER_D_OMEGA["table6"], reading="paper", reference=False):
     """Table 6: lowest order of 3..6 meeting eps, and its prediction, over speeds (Sec. 4.2)."""
     p = _airfoil(airfoil)
     rows = []
     for V in progress(list(speeds), "Table 6"):
-        row = _hybrid_row(float(V), weighting, p, None, eps, d_omega, reference)
+        row = _hybrid_row(float(V), weighting, p, None, eps, d_omega, reading, reference)
         rows.append({"V": V, **row})
     return rows
 
 
-def table6_quotes(speeds=PAPER_SPEEDS, weighting=1, airfoil=None, eps=1e-2, d_omega=None,
-                  reference=False):
+def table6_quotes(speeds=PAPER_SPEEDS, weighting=1, airfoil=None, eps=1e-2,
+                  d_omega=PAPER_D_OMEGA["table6"], reading="paper", reference=False):
     """The numbers Sec. 4.2 quotes from Table 6 (smallest tau_c, omega_c at both ends)."""
-    rows = {r["V"]: r for r in table6(speeds, weighting, airfoil, eps, d_omega, reference)}
+    rows = {r["V"]: r for r in table6(speeds, weighting, airfoil, eps, d_omega, reading, reference)}
     lo, hi = min(rows), max(rows)
     return [{"quantity": "tau_c_V60", "value": rows[hi]["tau_c"]},
             {"quantity": "omega_c_V25", "value": rows[lo]["omega_c"]},
@@ -164,7 +181,6 @@ N_STARTS, SEED = 40, 0
 
 @functools.lru_cache(maxsize=64)
 def _families(V, gamma, params, n_starts, seed):
-    from .model import state_space
     from .placement import paper_poles, placement_families
     A, B = state_space(V, params)
     return placement_families(A, B, paper_poles(A, gamma), n_starts=n_starts, seed=seed)
@@ -210,20 +226,20 @@ def _gains(table, source, speeds, gamma, params, n_starts, seed):
             for r in rows}
 
 
-def _hybrid_case(V, G, params, order, reference):
-    from .model import state_space
+def _hybrid_case(V, G, params, order, eps, d_omega, reading, reference):
     A, B = state_space(V, params)
     A0, A1 = A, -B @ G
     if reference:
         tau_c, omega_c = delay_margin_exact(A0, A1)
         return {"tau_c": tau_c, "omega_c": omega_c}
-    r = critical_delay_hybrid(A0, A1, order=order)
-    return {"tau_c": r.tau_c, "omega_c": r.omega_c, "criterion": r.criterion,
-            "re_minus": r.re_minus, "re_plus": r.re_plus}
+    row = _prediction_row(A0, A1, order, eps, d_omega, reading)
+    del row["order"]
+    return row
 
 
 def table9(V=30.0, orders=(3, 4, 5, 6), gains="published", gamma=-1.0, airfoil=None,
-           n_starts=N_STARTS, seed=SEED, reference=False):
+           n_starts=N_STARTS, seed=SEED, eps=1e-2, d_omega=PAPER_D_OMEGA["table9"],
+           reading="paper", reference=False):
     """Table 9: the hybrid prediction by order for cases 30+ and 30-.
 
     ``gains="published"`` takes Table 8's printed gains as input data (the
@@ -231,37 +247,51 @@ def table9(V=30.0, orders=(3, 4, 5, 6), gains="published", gamma=-1.0, airfoil=N
     """
     p = _airfoil(airfoil)
     cases = _gains("table8", gains, [V], gamma, p, n_starts, seed)
-    return [{"case": c, "order": int(k), **_hybrid_case(Vc, G, p, int(k), reference)}
+    return [{"case": c, "order": int(k),
+             **_hybrid_case(Vc, G, p, int(k), eps, d_omega, reading, reference)}
             for c in sorted(cases, key=lambda c: c[-1] == "-") for k in orders
             for Vc, G in [cases[c]]]
 
 
 def table11(speeds=tuple(range(25, 36)), order=5, gains="published", gamma=-1.0, airfoil=None,
-            n_starts=N_STARTS, seed=SEED, reference=False):
+            n_starts=N_STARTS, seed=SEED, eps=1e-2, d_omega=PAPER_D_OMEGA["table11"],
+            reading="paper", reference=False):
     """Table 11: the order-5 prediction for both families from V = 25 to 35 m/s."""
     p = _airfoil(airfoil)
     cases = _gains("table10", gains, speeds, gamma, p, n_starts, seed)
-    return [{"case": c, "V": Vc, **_hybrid_case(Vc, G, p, order, reference)}
+    return [{"case": c, "V": Vc, **_hybrid_case(Vc, G, p, order, eps, d_omega, reading, reference)}
             for c, (Vc, G) in cases.items()]
 
 
 def fig7(V=30.0, gamma=-1.0, airfoil=None, n=100, eps_max=1e-8, seed=0, reference=False):
-    """The numbers Sec. 4.3 quotes with Fig. 7: omega_0 and the two groups' critical delays.
+    """The numbers Sec. 4.3 quotes with Fig. 7: omega_0, the two groups' critical delays
+    and the signs of their Delta omega_c, and the signs that define cases 30+ and 30-.
 
-    A group's value is the median exact critical delay of its members (bases rotated).
+    A group's value is the median exact critical delay of its members (bases rotated);
+    its sign that of the median Delta omega_c. The signs of 30+ and 30- are those of
+    the exact margins of the gains printed in Table 8 (input data).
     """
     from .studies import perturbation_data
-    d = perturbation_data(V, gamma, n, eps_max, seed=seed, params=_airfoil(airfoil))
+    p = _airfoil(airfoil)
+    d = perturbation_data(V, gamma, n, eps_max, seed=seed, params=p)
     g = d.groups("rotated")
-    tau = d.tau_c["rotated"]
-    return [{"quantity": "omega_0_V30", "value": d.omega_0},
+    tau, dw = d.tau_c["rotated"], d.delta_omega("rotated")
+    low, high = (g < 0, g > 0) if np.median(tau[g < 0]) < np.median(tau[g > 0]) else (g > 0, g < 0)
+    rows = [{"quantity": "omega_0_V30", "value": d.omega_0},
             {"quantity": "fig7_tau_c_group_minus", "value": float(np.median(tau[g < 0]))},
-            {"quantity": "fig7_tau_c_group_plus", "value": float(np.median(tau[g > 0]))}]
+            {"quantity": "fig7_tau_c_group_plus", "value": float(np.median(tau[g > 0]))},
+            {"quantity": "fig7_sign_delta_omega_group_0075", "value": float(np.sign(np.median(dw[low])))},
+            {"quantity": "fig7_sign_delta_omega_group_0175", "value": float(np.sign(np.median(dw[high])))}]
+    A, B = state_space(V, p)
+    for r in load_table("table8")["rows"]:
+        _, omega_c = delay_margin_exact(A, -B @ join_gain(r["f"], r["g"]))
+        name = "sign_delta_omega_30plus" if r["case"] == "30+" else "sign_delta_omega_30minus"
+        rows.append({"quantity": name, "value": float(np.sign(omega_c - d.omega_0))})
+    return rows
 
 
 def fig9(V=30.0, gamma=-1.0, airfoil=None, order=6, reference=False):
     """The delay at which modes I and II of case 30- cross in frequency (Sec. 4.3, Fig. 9)."""
-    from .model import state_space
     from .studies import fig5_data
     p = _airfoil(airfoil)
     F = _families(float(V), gamma, p, N_STARTS, SEED)
@@ -399,7 +429,6 @@ class Result:
 
     def checks(self):
         """Comparison with the published numbers (see :mod:`airfoil_delay.regression`)."""
-        from .regression import compare_rows
         if not self.paper_setting:
             raise ValueError("the comparison with the paper needs the paper's setting; "
                              f"this run used {self.setting}")
@@ -411,8 +440,8 @@ class Result:
         return checks
 
     def comparison(self, show="differences"):
-        """Text summary of :meth:`checks`: counts, then the numbers that differ."""
-        from .regression import format_checks
+        """Text summary of :meth:`checks`: counts by class, then the numbers not matched
+        at printed precision."""
         if not self.paper_setting:
             return f"Setting {self.setting} differs from the paper's: no published numbers to compare."
         return format_checks(self.checks(), show=show)
@@ -442,7 +471,6 @@ class Result:
         """For Tables 8 and 10: per case, r_ab (Eq. 28) between the printed and the computed
         gain and the exact critical delay of each, as text (the gains themselves differ:
         the placement is not unique)."""
-        from .model import state_space
         from .placement import family_agreement
         if self.table not in ("table8", "table10") or not self.paper_setting:
             raise ValueError("gain_agreement compares Tables 8 and 10 in the paper's setting")
@@ -469,7 +497,7 @@ class Result:
         path = folder / f"{self.id}.json"
         body = {"id": self.id, "table": self.table, "setting": _round_sig(self.setting),
                 "paper_setting": self.paper_setting, "rows": _round_sig(self.rows)}
-        path.write_text(json.dumps(body, indent=1) + "\n", encoding="utf-8")
+        write_atomic(path, json.dumps(body, indent=1) + "\n")
         return relative(path)
 
 

@@ -95,14 +95,20 @@ def render_versus(table, rows, reference_rows, columns=("tau_c", "omega_c"),
     """Rows side by side with reference rows (same row keys) and their difference.
 
     Numbers at the published table's precision; differences at two digits more.
+    Rows carrying ``gap`` (a hybrid prediction's relative distance to the exact
+    margin) get it as a last column, flagged where the prediction lies above the
+    exact margin (the unsafe side).
     """
     meta = load_table(table)
     specs = meta["columns"]
     ref = {row_label(meta, r): r for r in reference_rows}
+    gaps = all("gap" in r for r in rows)
     head = ["row"]
     for c in columns:
         lab = LABELS.get(c, c)
         head += [f"{lab} {names[0]}", f"{lab} {names[1]}", f"{names[0]} - {names[1]}"]
+    if gaps:
+        head += ["gap to exact", ""]
     body = []
     for r in rows:
         label = row_label(meta, r)
@@ -111,6 +117,9 @@ def render_versus(table, rows, reference_rows, columns=("tau_c", "omega_c"),
             d = specs[c].get("decimals", 0)
             a, b = r[c], ref[label][c]
             line += [f"{a:.{d}f}", f"{b:.{d}f}", f"{a - b:+.{d + 2}f}"]
+        if gaps:
+            line += [f"{100 * r['gap']:+.3f} %", "ABOVE exact (unsafe)" if r["gap"] > 0 else ""]
         body.append(line)
     widths = [max(len(x[i]) for x in [head] + body) for i in range(len(head))]
-    return "\n".join("  ".join(f"{x:>{w}}" for x, w in zip(line, widths)) for line in [head] + body)
+    return "\n".join("  ".join(f"{x:>{w}}" for x, w in zip(line, widths)).rstrip()
+                     for line in [head] + body)
