@@ -323,6 +323,17 @@ def main(text_path):
           "critical time delay around 0.0075 s", True, "s")
     quote("fig7_tau_c_group_plus", 0.0175, 4, "fig7", "4.3",
           "critical time delay around 0.0175 s", True, "s")
+    # Signs the text states (Sec. 4.3): +1 for Delta omega_c > 0, -1 for < 0.
+    quote("fig7_sign_delta_omega_group_0075", 1, 0, "fig7", "4.3",
+          "for the first category [around 0.0075 s] there is an increase of the angular "
+          "frequency ... (i.e. Delta omega_c > 0)")
+    quote("fig7_sign_delta_omega_group_0175", -1, 0, "fig7", "4.3",
+          "while for the second category [around 0.0175 s] a decrease of omega_c is obtained "
+          "(i.e. Delta omega_c < 0)")
+    quote("sign_delta_omega_30plus", 1, 0, "fig7", "4.3",
+          "The first one denoted by 30+ corresponds to the case for which Delta omega_c > 0")
+    quote("sign_delta_omega_30minus", -1, 0, "fig7", "4.3",
+          "the second one denoted by 30- for the case Delta omega_c < 0")
     quote("fig9_tau_mode_crossing_30minus", 0.002, 3, "fig9", "4.3",
           "crossing between modes I and II at tau ~ 0.002 s (case 30-)", True, "s")
     quote("fig11_omega_30plus", 36.7, 1, "fig11", "4.3",
@@ -335,7 +346,8 @@ def main(text_path):
          "decimals": {"kind": "text"}, "unit": {"kind": "text"}, "result": {"kind": "text"},
          "section": {"kind": "text"}, "approximate": {"kind": "text"}, "quote": {"kind": "text"}},
         q, notes="'approximate' marks numbers the text gives as approximate (~); they are "
-                 "compared at their printed precision all the same."))
+                 "compared at their printed precision unless airfoil_delay.regression.TEXT_RULES "
+                 "states a tolerance. Signs are +1 / -1 with 0 decimals."))
 
 
 if __name__ == "__main__":
