@@ -105,7 +105,7 @@ def _fig2(branches, V_f, omega_f, published):
 ORDER_COLOURS = {3: "tab:blue", 4: "tab:orange", 5: "tab:purple", 6: "tab:red", 7: "tab:brown"}
 
 
-def fig3(data, zoom=None, title=None):
+def fig3(data, zoom=None, title=None, published=None):
     """Fig. 3: frontier tau(omega), Taylor branches and predictions, (a) global, (b) zoom.
 
     Parameters
@@ -113,17 +113,24 @@ def fig3(data, zoom=None, title=None):
     data : studies.Fig3Data
     zoom : ((tau_lo, tau_hi), (omega_lo, omega_hi)), optional
         Window of panel (b); by default around the exact crossing.
+    title : str, optional
+    published : dict, optional
+        ``{order: (tau_c, omega_c)}`` printed by the paper, drawn as open squares
+        labelled "paper".
     """
     with style():
-        fig, ((ax_a, ax_b),) = new_figure(ncols=2, width=8.0, height=4.2)
+        fig, ((ax_a, ax_b),) = new_figure(ncols=2, width=8.0, height=4.4)
         tx, wx = data.tau_exact, data.omega_exact
         if zoom is None:
             zoom = ((tx * 0.95, tx * 1.04), (wx * 0.96, wx * 1.04))
         for ax in (ax_a, ax_b):
             for p, (t, w) in data.taylor.items():
                 ax.plot(t, w, ".", ms=1.2, color=ORDER_COLOURS.get(p, "0.5"), label=f"Taylor order {p}")
-            ax.plot(_break_jumps(data.tau_frontier), data.omega, "-", lw=1.2, color="black",
-                    label=r"$\tau(\omega)$, frequency sweep")
+            if data.tau_phase is not None:  # drawn under the paper's; visible where they differ
+                ax.plot(_break_jumps(data.tau_phase), data.omega, "-", lw=2.0, color="0.8",
+                        label=r"$\tau(\omega)$, phase reading")
+            ax.plot(data.tau_frontier, data.omega, "-", lw=1.2, color="black",
+                    label=r"$\tau(\omega)$, frequency sweep (paper's reading)")
             taus_x = data.taus[::4][: data.exact.shape[0]]
             for k in range(data.exact.shape[1]):
                 branch = data.exact[:, k]
@@ -133,6 +140,8 @@ def fig3(data, zoom=None, title=None):
             for p, r in data.predictions.items():
                 if r is not None:
                     ax.plot(r.tau_c, r.omega_c, "+", ms=9, mew=1.5, color=ORDER_COLOURS.get(p, "0.5"))
+            for p, (t, w) in (published or {}).items():
+                ax.plot(t, w, "s", ms=6, mfc="none", mew=1.0, color=ORDER_COLOURS.get(p, "0.5"))
             ax.plot(tx, wx, "x", ms=7, color="black", label=r"exact $(\tau_c, \omega_c)$")
             ax.plot(np.zeros_like(data.omega_0), data.omega_0, "o", mfc="none", color="black")
             ax.set_xlabel(r"time delay $\tau$ (s)")
@@ -141,11 +150,15 @@ def fig3(data, zoom=None, title=None):
         ax_a.set_ylim(0, data.omega[-1])
         ax_b.set_xlim(*zoom[0])
         ax_b.set_ylim(*zoom[1])
+        ax_b.ticklabel_format(axis="x", style="plain", useOffset=False)
+        ax_b.tick_params(axis="x", labelrotation=30)
         ax_a.set_title("(a) global view" if title is None else f"(a) {title}")
         ax_b.set_title(r"(b) zoom on the detection of $(\tau_c, \omega_c)$")
-        ax_a.plot([], [], "+", color="0.3", ms=8, label="hybrid prediction")
+        ax_a.plot([], [], "+", color="0.3", ms=8, label="hybrid prediction (colour: order)")
+        if published:
+            ax_a.plot([], [], "s", mfc="none", color="0.3", ms=6, label=r"paper (printed $\tau_c, \omega_c$)")
         ax_a.plot([], [], "o", mfc="none", color="black", label=r"poles at $\tau = 0$")
-        fig.legend(*ax_a.get_legend_handles_labels(), loc="outside lower center", ncols=4,
+        fig.legend(*ax_a.get_legend_handles_labels(), loc="outside lower center", ncols=3,
                    markerscale=2, fontsize=7)
     return fig
 

@@ -29,7 +29,7 @@ from .model import state_space
 from .published import load_table, row_label
 
 __all__ = ["PAPER_D_OMEGA", "STEP_SPREAD", "ImpliedStep", "printed_systems", "implied_steps",
-           "grid_fit_table", "candidate_grid_fit", "explain_row"]
+           "grid_fit_table", "candidate_grid_fit", "explain_row", "misfits"]
 
 #: The grid step (rad/s) each hybrid table implies, rounded to the precision the fit
 #: supports (see :func:`grid_fit_table`).
@@ -43,8 +43,9 @@ STEP_SPREAD = 0.02
 CANDIDATE_STEPS = (0.1, 0.05, 0.02, 0.01, 0.005, 0.002, 0.001)
 
 
+@functools.lru_cache(maxsize=8)
 def printed_systems(table):
-    """``[(label, A0, A1, order, published_row), ...]`` for the rows of a hybrid table.
+    """``((label, A0, A1, order, published_row), ...)`` for the rows of a hybrid table.
 
     Tables 3 and 6 use the LQR design of case 1 at the row's speed; Tables 9 and 11
     the gains printed in Tables 8 and 10 (input data).
@@ -64,7 +65,14 @@ def printed_systems(table):
                         int(r.get("order", 5)), r))
     else:
         raise ValueError(f"table must be one of {tuple(PAPER_D_OMEGA)}, got {table!r}")
-    return out
+    return tuple(out)
+
+
+@functools.lru_cache(maxsize=8)
+def _predictions(table):
+    """``{label: prediction}``: the hybrid prediction of every printed row, on the table's step."""
+    return {label: critical_delay_hybrid(A0, A1, order=order, d_omega=PAPER_D_OMEGA[table])
+            for label, A0, A1, order, _ in printed_systems(table)}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -108,8 +116,7 @@ def implied_steps(table):
     """:class:`ImpliedStep` for every printed row of ``table``."""
     out = []
     for label, A0, A1, order, pub in printed_systems(table):
-        p = critical_delay_hybrid(A0, A1, order=order, d_omega=PAPER_D_OMEGA[table])
-        cands = p.candidates[order]
+        cands = _predictions(table)[label].candidates[order]
         if not cands:
             continue
         c = min(cands, key=lambda c: abs(c.criterion - pub["criterion"]))
@@ -172,10 +179,7 @@ def candidate_grid_fit(tables=tuple(PAPER_D_OMEGA), steps=CANDIDATE_STEPS):
     header = "step (rad/s)  " + "  ".join(f"{t:>8}" for t in tables)
     lines = [header]
     systems = {t: printed_systems(t) for t in tables}
-    preds = {}
-    for t in tables:
-        for label, A0, A1, order, pub in systems[t]:
-            preds[t, label] = critical_delay_hybrid(A0, A1, order=order, d_omega=PAPER_D_OMEGA[t])
+    preds = {(t, label): p for t in tables for label, p in _predictions(t).items()}
     all_steps = sorted(set(steps) | set(PAPER_D_OMEGA.values()), reverse=True)
     for h in all_steps:
         cells = []
@@ -201,7 +205,8 @@ def _crossings(table):
     out = []
     for label, A0, A1, order, pub in printed_systems(table):
         for p in (3, 4, 5, 6):
-            pred = critical_delay_hybrid(A0, A1, order=p, d_omega=h)
+            pred = (_predictions(table)[label] if p == order else
+                    critical_delay_hybrid(A0, A1, order=p, d_omega=h))
             for c in pred.candidates[p]:
                 one = dataclasses.replace(pred, candidate=c)
                 out.append((label, p, c, grid_ranges(A0, A1, one, step_spread=STEP_SPREAD)))
@@ -269,3 +274,18 @@ def explain_row(table, label):
                if step is not None and math.isfinite(step.d_omega) else
                "; the real part never reaches the printed values within 0.5 rad/s of the crossing")
     return (head + f" fit no sign change of any row of {table}: {own_text}{implied}.")
+
+
+def misfits(table):
+    """Labels of the rows whose printed (re_minus, re_plus) pair or criterion no grid of the
+    table's step reproduces at the row's own prediction."""
+    out = []
+    for label, A0, A1, order, pub in printed_systems(table):
+        p = _predictions(table)[label]
+        if p.candidate is None:
+            out.append(label)
+            continue
+        pair, crit = _fits(grid_ranges(A0, A1, p, step_spread=STEP_SPREAD), pub)
+        if not (pair and crit):
+            out.append(label)
+    return out

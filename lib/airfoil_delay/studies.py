@@ -39,10 +39,12 @@ def placement_delay_system(V, f, g, params=None):
 class Fig3Data:
     """Frontier, Taylor branches and exact primary branches in the (tau, omega) plane.
 
-    ``taylor[p]`` is ``(tau, omega)`` of every finite Taylor eigenvalue of positive
-    imaginary part on the delay grid (points, as branches cross); ``exact`` the
-    imaginary parts of the primary roots of Eq. (24) on the same grid;
-    ``predictions[p]`` the hybrid prediction of order p (None where there is none).
+    ``tau_frontier`` is the frontier in the paper's reading and ``tau_phase`` in the
+    phase reading (:func:`airfoil_delay.delay.frontier`); ``taylor[p]`` is
+    ``(tau, omega)`` of every finite Taylor eigenvalue of positive imaginary part on
+    the delay grid (points, as branches cross); ``exact`` the imaginary parts of the
+    primary roots of Eq. (24) on the same grid; ``predictions[p]`` the hybrid
+    prediction of order p (None where there is none).
     """
 
     omega: np.ndarray
@@ -54,12 +56,16 @@ class Fig3Data:
     omega_0: np.ndarray
     tau_exact: float
     omega_exact: float
+    tau_phase: np.ndarray = None
 
 
-def fig3_data(A0, A1, orders=(3, 5, 6), tau_max=0.04, omega_max=100.0, n_tau=401, n_omega=4000):
-    """Data of Fig. 3 (and Fig. 9) for one delayed system."""
+def fig3_data(A0, A1, orders=(3, 5, 6), tau_max=0.04, omega_max=100.0, n_tau=401, n_omega=4000,
+              d_omega=None):
+    """Data of Fig. 3 (and Fig. 9) for one delayed system (predictions on a grid of
+    step ``d_omega``, by default the predictor's)."""
     omega = np.linspace(omega_max / n_omega, omega_max, n_omega)
-    tau_f, _ = frontier(A0, A1, omega)
+    tau_f, _ = frontier(A0, A1, omega, reading="paper")
+    tau_phase, _ = frontier(A0, A1, omega, reading="phase")
     taus = np.linspace(0.0, tau_max, n_tau)
     taylor, predictions = {}, {}
     for p in orders:
@@ -68,14 +74,14 @@ def fig3_data(A0, A1, orders=(3, 5, 6), tau_max=0.04, omega_max=100.0, n_tau=401
         keep = np.isfinite(lam) & (lam.imag > 0) & (lam.imag < omega_max)
         taylor[p] = (t[keep], lam.imag[keep])
         try:
-            predictions[p] = critical_delay_hybrid(A0, A1, order=p)
+            predictions[p] = critical_delay_hybrid(A0, A1, order=p, d_omega=d_omega)
         except ValueError:
             predictions[p] = None
     exact = track_dde_roots(A0, A1, taus[::4])
     tau_x, omega_x = delay_margin_exact(A0, A1)
     w0 = np.linalg.eigvals(A0 + A1)
     return Fig3Data(omega, tau_f, taus, taylor, exact, predictions, np.sort(w0.imag[w0.imag > 0]),
-                    tau_x, omega_x)
+                    tau_x, omega_x, tau_phase)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -329,10 +335,10 @@ def fig12_data(speeds=tuple(range(25, 36)), gamma=-1.0, params=None, order=5):
     """Data of Fig. 12 for this companion's own placements."""
     from .lqr import join_gain
     from .placement import correlation_matrix
-    from .results import table10, table11
+    from .results import own_placement_rows, table11
 
     rows = table11(speeds, order=order, gains="own", gamma=gamma, airfoil=params)
-    gains = table10(speeds, gamma=gamma, airfoil=params)
+    gains = own_placement_rows(speeds, gamma, params)
     families = {s: (np.array([r["tau_c"] for r in rows if r["case"].endswith(s)]),
                     np.array([r["omega_c"] for r in rows if r["case"].endswith(s)]))
                 for s in "+-"}

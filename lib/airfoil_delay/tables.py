@@ -7,6 +7,7 @@ published one and the largest difference in units of the last printed digit.
 import math
 
 from .published import flatten, load_table, row_label
+from .regression import GRID_COLUMNS
 
 __all__ = ["render", "render_versus", "cell"]
 
@@ -72,9 +73,12 @@ def render(table, rows, compare=True, columns=None):
         if pub is not None:
             pcells = [cell(specs[c]["kind"], pub[c], _decimals(specs[c], row, pub)) for c in shown]
             mine = flatten(meta, [row])
+            # Grid-read columns are compared with a range (regression), not digit by digit.
             worst = max((abs(mine[k][0] - v) * 10 ** d for k, (v, d) in flatten(meta, [pub]).items()
-                         if k in mine and not math.isinf(v)), default=0.0)
-            lines.append(("", f"paper     max |Δ| = {worst:.1f} of last digit", pcells))
+                         if k in mine and not math.isinf(v)
+                         and k.rpartition(" | ")[2] not in GRID_COLUMNS), default=0.0)
+            grid = " (other columns)" if any(c in GRID_COLUMNS for c in shown) else ""
+            lines.append(("", f"paper     max |Δ| = {worst:.1f} of last digit{grid}", pcells))
         elif compare:
             lines.append(("", "paper     (no published row)", ["" for _ in shown]))
     head = [", ".join(index) or "", "", [LABELS.get(c, c) for c in shown]]
