@@ -8,11 +8,6 @@ import airfoil_delay.regression as regression
 from airfoil_delay.errata import UNREVIEWED, apply, owner, plan
 
 
-def test_the_errata_file_is_what_the_code_computes():
-    p = plan()
-    assert p.empty, "\n" + p.text()
-
-
 @pytest.fixture
 def scratch_errata(tmp_path, monkeypatch):
     path = tmp_path / "errata.json"

@@ -191,3 +191,24 @@ def test_report_counts_every_published_table():
     for t in table_ids():
         assert f"| {load_table(t)['title']} |" in text
     assert "## Disagreements" in text and "failing |" in text
+
+
+def test_a_printed_gain_is_checked_against_its_own_family():
+    rows = reproduce("table8").rows
+    assert all(c.klass == "tolerance" and c.rule == "family" for c in compare_rows("table8", rows, {}))
+    swapped = [{**r, "family": other["family"]} for r, other in zip(rows, rows[::-1])]
+    checks = {c.key: c for c in compare_rows("table8", swapped, {})}
+    # g[0,1] tells the families apart (about 2060 for 30+, 2980 for 30-)
+    assert checks["case=30+ | g[0,1]"].status == checks["case=30- | g[0,1]"].status == "mismatch"
+    assert sum(c.status == "mismatch" for c in checks.values()) >= 4
+
+
+def test_families_by_correlation_are_families_by_delta_omega():
+    """Fig. 8's grouping (r_ab) is Sec. 4.3.1's definition (sign of Delta omega_c)."""
+    from airfoil_delay import delay_margin_exact, paper_poles, state_space
+    from airfoil_delay.results import family_members
+    A, B = state_space(30.0)
+    omega_0 = abs(paper_poles(A)[0].imag)
+    gains, family = family_members(30.0, n=60, seed=3)
+    by_sign = [1 if delay_margin_exact(A, -B @ G)[1] > omega_0 else -1 for G in gains]
+    assert set(family) == {1, -1} and list(family) == by_sign

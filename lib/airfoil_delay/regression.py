@@ -9,8 +9,10 @@ Every published number falls in one class:
   Eq. (26) and the criterion of Eq. (27), read on the paper's frequency grid
   (``rule="grid"``: the range a uniform grid of the step the paper's numbers imply
   can print, whatever its origin, :func:`airfoil_delay.hybrid.grid_ranges`), tau_c
-  and omega_c read there when they miss the printed precision, and approximate
-  quotes of the text (``rule="around"``);
+  and omega_c read there when they miss the printed precision; the entries of the
+  non-unique pole-placement gains of Tables 8 and 10 (``rule="family"``: the range
+  of the entry over MATLAB-like placements of the same family, whose SVD bases are
+  arbitrary); and approximate quotes of the text (``rule="around"``);
 * **sign**: a statement of the text that is only a sign (Delta omega_c > 0);
 * **erratum**: a disagreement listed in ``data/errata.json`` with published,
   computed and independent exact values and its evidence;
@@ -49,6 +51,10 @@ INPUT_TABLES = ("table1", "table7")
 GRID_COLUMNS = ("criterion", "re_minus", "re_plus")
 #: Columns compared at printed precision first, then with the grid's range.
 GRID_FALLBACK = ("tau_c", "omega_c")
+
+#: Columns of a non-unique pole-placement gain: compared at printed precision, then with
+#: the range of the entry over the gain's family (``family`` in the computed row).
+FAMILY_COLUMNS = ("f", "g")
 
 #: Quotes of the text compared otherwise than at printed precision, with why.
 TEXT_RULES = {
@@ -170,6 +176,7 @@ def compare_rows(table, rows, errata=None):
     computed = flatten(meta, rows)
     pub_rows = {row_label(meta, r): r for r in meta["rows"]}
     grids = {row_label(meta, r): r.get("grid") for r in rows}
+    families = {row_label(meta, r): r.get("family") for r in rows}
     checks = []
     for key, num in published_numbers(table).items():
         e = errata.get((table, key))
@@ -192,6 +199,11 @@ def compare_rows(table, rows, errata=None):
             if not ok and column in GRID_FALLBACK and grids.get(label):
                 ok, note = _grid_verdict(column, pub_rows[label], grids[label], num.decimals)
                 rule = "grid" if ok else "precision"
+            elif not ok and column.split("[")[0] in FAMILY_COLUMNS and families.get(label):
+                lo, hi = families[label][column]
+                ok = _in(num.value, lo, hi, tolerance(num.decimals))
+                rule, note = ("family", f"[{lo:.{num.decimals}f}, {hi:.{num.decimals}f}]") if ok \
+                    else ("precision", "")
         if ok:
             status = "stale erratum" if e else "match"
         elif e is None:
@@ -324,9 +336,11 @@ def report():
     for c in tol:
         by_rule.setdefault((c.table, c.rule), []).append(c)
     for (table, rule), cs in by_rule.items():
-        what = ("published value inside the range a uniform frequency grid of the paper's step "
-                "prints for some origin (`airfoil_delay.paper_grid`)" if rule == "grid"
-                else cs[0].note)
+        what = {"grid": "published value inside the range a uniform frequency grid of the paper's "
+                        "step prints for some origin (`airfoil_delay.paper_grid`)",
+                "family": "printed entry of a non-unique pole-placement gain inside the range of "
+                          "that entry over the gain's family: 1000 KNV method-0 placements (5 sweeps, "
+                          "as MATLAB's `place`) from random rotations of the SVD bases"}.get(rule, cs[0].note)
         lines.append(f"- **{table}**, {len(cs)} numbers ({rule}): {what}.")
     lines += ["", "## Disagreements", ""]
     bad = [c for checks in all_checks.values() for c in checks

@@ -28,7 +28,8 @@ from .published import load_table
 from .regression import compare_rows, format_checks
 from .tracking import match_to
 
-__all__ = ["Result", "reproduce", "RESULTS", "ISSUE_OF"]
+__all__ = ["Result", "reproduce", "RESULTS", "ISSUE_OF", "placement_gains", "family_members",
+           "own_placement_rows"]
 
 PAPER_SPEEDS = tuple(range(25, 61))
 
@@ -186,14 +187,70 @@ def _families(V, gamma, params, n_starts, seed):
     return placement_families(A, B, paper_poles(A, gamma), n_starts=n_starts, seed=seed)
 
 
-def _placement_rows(speeds, gamma, params, n_starts, seed):
+#: 5-sweep placements per speed (MATLAB's ``place``) whose spread bounds each family; the
+#: ranges stop growing by about 1000 (measured at V = 27 m/s: the same at 1000 and 2000).
+N_MEMBERS = 1000
+
+
+def family_members(V, gamma=-1.0, params=None, n=N_MEMBERS, seed=SEED):
+    """``n`` KNV method-0 placements (5 sweeps, as MATLAB's ``place``) from random
+    rotations of the SVD bases at speed ``V``, and the family of each (+1: V+, -1: V-).
+
+    A member belongs to the family whose converged representative it correlates with
+    best (r_ab, Eq. 28), as Fig. 8 groups the gains; on 1500 members at 25-35 m/s this
+    agrees everywhere with the sign of Delta omega_c, the definition of Sec. 4.3.1.
+
+    Returns
+    -------
+    gains : (n, 2, 4) ndarray
+    family : (n,) ndarray of +1 / -1
+    """
+    from .placement import correlation_matrix, paper_poles, place_knv0
+    p = _airfoil(params)
+    A, B = state_space(V, p)
+    poles = paper_poles(A, gamma)
+    F = _families(float(V), gamma, p, N_STARTS, SEED)
+    rng = np.random.default_rng(seed)
+    gains = np.array([place_knv0(A, B, poles, 5, rotate=rng).G for _ in range(int(n))])
+    r = correlation_matrix(np.concatenate([[F.plus.G, F.minus.G], gains]))[2:, :2]
+    return gains, np.where(r[:, 0] > r[:, 1], 1, -1)
+
+
+@functools.lru_cache(maxsize=64)
+def _family_spread(V, gamma, params, n, seed):
+    """``{sign: {entry: [low, high]}}``: the range of each entry of f and g over the
+    members of each family (:func:`family_members`): what MATLAB's ``place`` can print
+    for a gain of that family, its SVD bases being arbitrary (Sec. 4.3)."""
+    gains, family = family_members(V, gamma, params, n, seed)
+    spread = {}
+    for sign, k in (("+", 1), ("-", -1)):
+        members = gains[family == k]
+        if not members.size:
+            continue
+        (f_lo, g_lo), (f_hi, g_hi) = split_gain(members.min(axis=0)), split_gain(members.max(axis=0))
+        spread[sign] = {f"{name}[{i},{j}]": [float(lo[i, j]), float(hi[i, j])]
+                        for name, lo, hi in (("f", f_lo, f_hi), ("g", g_lo, g_hi))
+                        for i in range(2) for j in range(2)}
+    return spread
+
+
+def _placement_rows(speeds, gamma, params, n_starts, seed, spread=False):
+    """One converged gain per family and speed; with ``spread``, the family's range of
+    5-sweep gains beside it (for the comparison with Tables 8 and 10)."""
     rows = []
     for V in speeds:
         F = _families(float(V), gamma, params, n_starts, seed)
+        ranges = _family_spread(float(V), gamma, params, N_MEMBERS, seed) if spread else {}
         for sign, P in (("-", F.minus), ("+", F.plus)):
             f, g = split_gain(P.G)
-            rows.append({"case": f"{int(V)}{sign}", "V": V, "f": f.tolist(), "g": g.tolist()})
+            rows.append({"case": f"{int(V)}{sign}", "V": V, "f": f.tolist(), "g": g.tolist(),
+                         **({"family": ranges.get(sign)} if spread else {})})
     return rows
+
+
+def own_placement_rows(speeds, gamma=-1.0, params=None):
+    """``[{case, V, f, g}, ...]``: this companion's gain of each family at each speed."""
+    return _placement_rows(speeds, gamma, _airfoil(params), N_STARTS, SEED)
 
 
 def table8(V=30.0, gamma=-1.0, airfoil=None, n_starts=N_STARTS, seed=SEED, reference=False):
@@ -202,16 +259,18 @@ def table8(V=30.0, gamma=-1.0, airfoil=None, n_starts=N_STARTS, seed=SEED, refer
     The gains are converged KNV method-0 solutions from random starts (see
     :func:`airfoil_delay.placement.placement_families`); the paper's printed gains
     are MATLAB's 5-sweep iterates from its own SVD bases, members of the same two
-    families but not the same numbers.
+    families but not the same numbers. Each row carries ``family``, the range of
+    every entry over the family's 5-sweep members, which the regression compares the
+    printed entries with.
     """
-    rows = _placement_rows([V], gamma, _airfoil(airfoil), n_starts, seed)
-    return [{k: r[k] for k in ("case", "f", "g")} for r in rows[::-1]]  # 30+ first, as printed
+    rows = _placement_rows([V], gamma, _airfoil(airfoil), n_starts, seed, spread=True)
+    return [{k: r[k] for k in ("case", "f", "g", "family")} for r in rows[::-1]]  # 30+ first
 
 
 def table10(speeds=tuple(range(25, 36)), gamma=-1.0, airfoil=None, n_starts=N_STARTS, seed=SEED,
             reference=False):
-    """Table 10: the two families' gains from V = 25 to 35 m/s."""
-    return _placement_rows(speeds, gamma, _airfoil(airfoil), n_starts, seed)
+    """Table 10: the two families' gains from V = 25 to 35 m/s (with their families' ranges)."""
+    return _placement_rows(speeds, gamma, _airfoil(airfoil), n_starts, seed, spread=True)
 
 
 def _gains(table, source, speeds, gamma, params, n_starts, seed):
@@ -224,6 +283,13 @@ def _gains(table, source, speeds, gamma, params, n_starts, seed):
         raise ValueError(f"gains must be 'published' or 'own', got {source!r}")
     return {r["case"]: (float(r.get("V", int(r["case"][:-1]))), join_gain(r["f"], r["g"]))
             for r in rows}
+
+
+def placement_gains(table, gains, V, gamma=-1.0, params=None, n_starts=N_STARTS, seed=SEED):
+    """``{case: G}`` at speed ``V``: Table 8's or 10's printed gains (``gains="published"``,
+    input data) or this companion's (``"own"``)."""
+    cases = _gains(table, gains, [V], gamma, _airfoil(params), n_starts, seed)
+    return {c: G for c, (Vc, G) in cases.items() if Vc == float(V)}
 
 
 def _hybrid_case(V, G, params, order, eps, d_omega, reading, reference):
