@@ -7,12 +7,13 @@ KERNEL := airfoil-delay
 STAMP  := $(VENV)/.installed
 NOTEBOOKS := $(sort $(wildcard notebooks/[0-9]*.ipynb))
 
-.PHONY: help venv figures update-notebooks test bench clean distclean
+.PHONY: help venv figures update-notebooks test bench errata clean distclean
 
 help:
 	@echo "make figures          run every notebook headlessly: figures/, data/computed/"
 	@echo "make test             unit tests, regression of published numbers, nbval"
 	@echo "make bench            benchmarks (timings printed, never asserted)"
+	@echo "make errata           what the errata would change (write: python -m airfoil_delay.errata --write)"
 	@echo "make update-notebooks refresh the stored notebook outputs that nbval compares"
 	@echo "make clean            remove what make figures makes; distclean also .venv"
 
@@ -38,6 +39,9 @@ test: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py
+
+errata: $(STAMP)
+	$(BIN)/python -m airfoil_delay.errata
 
 clean:
 	rm -rf build figures/*.png data/computed/*.json data/computed/reproduction.md

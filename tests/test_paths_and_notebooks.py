@@ -40,9 +40,15 @@ def _cells(nb):
 
 
 def test_notebooks_in_paper_order():
+    """One notebook per result in paper order, then supplements numbered after them."""
     order = list(RESULT_TITLES)
     for nb in NOTEBOOKS:
-        number, kind, k = re.match(r"(\d\d)_(fig|table)(\d\d)_", nb.name).groups()
+        m = re.match(r"(\d\d)_(fig|table)(\d\d)_", nb.name)
+        if m is None:
+            number = int(re.match(r"(\d\d)_(supplement|extension)_", nb.name).group(1))
+            assert number > len(order), nb.name
+            continue
+        number, kind, k = m.groups()
         assert order.index(f"{kind}{int(k)}") + 1 == int(number), nb.name
 
 
@@ -52,7 +58,7 @@ def test_notebook_structure(nb):
     meta = json.loads(nb.read_text(encoding="utf-8"))["metadata"]
     assert meta["kernelspec"]["name"] == "airfoil-delay"
     assert cells[0]["cell_type"] == "markdown"
-    assert re.match(r"# (Fig\.|Table) \d+ — ", "".join(cells[0]["source"]))
+    assert re.match(r"# ((Fig\.|Table) \d+|Supplement|Extension) — ", "".join(cells[0]["source"]))
     tagged = [c for c in cells if "parameters" in c.get("metadata", {}).get("tags", [])]
     assert len(tagged) == 1, "exactly one papermill 'parameters' cell"
     code = [c for c in cells if c["cell_type"] == "code"]
@@ -76,7 +82,7 @@ def test_readme_status_table_covers_every_result():
         kind, k = re.match(r"(fig|table)(\d+)", result).groups()
         assert f"{'Fig.' if kind == 'fig' else 'Table'} {k} " in row, (row, result)
         has_nb = any(re.match(rf"\d\d_{kind}{int(k):02d}_", nb.name) for nb in NOTEBOOKS)
-        assert ("reproduced" in row) == has_nb, row
+        assert ("reproduced" in row or "inputs:" in row) == has_nb, row
 
 
 def test_papermill_rerun_with_other_parameters(tmp_path):
