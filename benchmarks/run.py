@@ -63,6 +63,15 @@ def main():
     rows.append(("one robust placement (KNV method 0, 5 sweeps)",
                  best(lambda: place_knv0(A, B, poles), number=20), "target <= 20 ms"))
 
+    def table10():
+        from airfoil_delay import results
+        results._families.cache_clear()
+        results._family_spread.cache_clear()
+        reproduce("table10")
+
+    rows.append(("Table 10 (11 speeds: two families + 1000-member ranges each)",
+                 best(table10, repeat=1), "target <= 30 s"))
+
     def fig13():
         from airfoil_delay.studies import parametric_data
         parametric_data()

@@ -77,12 +77,36 @@ def _omega_range(omega_min, omega_max, A0, A1):
     return omega_min, omega_max
 
 
-def _mu(A0, A1, omega):
-    """Eigenvalues of (j omega I - A0)^-1 A1, shape omega.shape + (n,), any order."""
+def _low_rank(A1, rank=None):
+    """``A1 = U V`` with U (n, r), V (r, n), r = rank(A1) (numpy's tolerance by default)."""
+    U, s, Vh = np.linalg.svd(A1)
+    r = int(np.sum(s > s.max(initial=0.0) * max(A1.shape) * np.finfo(float).eps)) if rank is None else rank
+    return U[:, :r] * s[:r], Vh[:r]
+
+
+def _mu(A0, A1, omega, rank=None):
+    """The rank(A1) non-zero eigenvalues of (j omega I - A0)^-1 A1, shape omega.shape + (r,),
+    any order.
+
+    With ``A1 = U V`` of rank r they are the eigenvalues of the r x r matrix
+    ``V (j omega I - A0)^-1 U``; r = 2 for the airfoil (two inputs), solved in closed
+    form, which is what makes a fine frequency grid cheap.
+    """
     n = A0.shape[0]
     omega = np.asarray(omega, dtype=float)
+    U, V = _low_rank(A1, rank)
     M = 1j * omega[..., None, None] * np.eye(n) - A0
-    return np.linalg.eigvals(np.linalg.solve(M, np.broadcast_to(A1, M.shape)))
+    K = V @ np.linalg.solve(M, np.broadcast_to(U, M.shape[:-1] + U.shape[-1:]))
+    if K.shape[-1] == 1:
+        return K[..., 0]
+    if K.shape[-1] == 2:  # roots of z^2 - tr z + det, the larger one first (no cancellation)
+        a, b, c, d = K[..., 0, 0], K[..., 0, 1], K[..., 1, 0], K[..., 1, 1]
+        m, root = (a + d) / 2, np.sqrt(((a - d) / 2) ** 2 + b * c)
+        big = np.where(np.abs(m + root) >= np.abs(m - root), m + root, m - root)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            small = np.where(big != 0, (a * d - b * c) / big, 0.0)
+        return np.stack([big, small], axis=-1)
+    return np.linalg.eigvals(K)
 
 
 def _reading(reading):
@@ -160,9 +184,8 @@ def frontier(A0, A1, omega, rank=None, reading="paper"):
 def _frontier(A0, A1, omega, rank=None, reading="paper"):
     """:func:`frontier` on validated arrays (no checks: called in inner loops)."""
     omega = np.asarray(omega, dtype=float)
-    r = np.linalg.matrix_rank(A1) if rank is None else rank
-    mu = _mu(A0, A1, omega)
-    mu = np.take_along_axis(mu, np.argsort(-np.abs(mu), axis=-1), axis=-1)[..., :r]
+    mu = _mu(A0, A1, omega, rank)
+    mu = np.take_along_axis(mu, np.argsort(-np.abs(mu), axis=-1), axis=-1)
     return np.min(_theta(mu, reading), axis=-1) / omega, mu
 
 

@@ -41,7 +41,7 @@ from scipy.optimize import brentq
 
 from ._validation import finite_scalar
 from .delay import _frontier, _omega_range, _reading, delay_margin_exact, delay_system
-from .taylor import _order, taylor_critical_delay, taylor_eigenvalues
+from .taylor import _order, _taylor_eigenvalues, taylor_critical_delay
 from .tracking import match_to
 
 __all__ = ["Candidate", "HybridPrediction", "critical_delay_hybrid", "grid_ranges",
@@ -141,10 +141,10 @@ class HybridPrediction:
     candidates: dict
     omega: np.ndarray
     tau: np.ndarray
-    tau_exact: float = math.nan
-    omega_exact: float = math.nan
-    reading: str = "paper"
-    d_omega: float = math.nan
+    tau_exact: float
+    omega_exact: float
+    reading: str
+    d_omega: float
     candidate: object = None
 
     @property
@@ -187,8 +187,8 @@ def _sign_changes(A0, A1, omega, tau, order, intervals=None):
     ks = np.arange(omega.size - 1) if intervals is None else np.asarray(intervals, dtype=int)
     if ks.size == 0:
         return []
-    a = taylor_eigenvalues(A0, A1, tau[ks], order)  # (K, nf), any order per row
-    b = taylor_eigenvalues(A0, A1, tau[ks + 1], order)
+    a = _taylor_eigenvalues(A0, A1, tau[ks], order)  # (K, nf), any order per row
+    b = _taylor_eigenvalues(A0, A1, tau[ks + 1], order)
     nearest = np.argmin(np.abs(a[:, :, None] - b[:, None, :]), axis=-1)
     b = np.take_along_axis(b, nearest, axis=-1)
     jump = np.abs(b - a) > 0.05 * np.maximum(np.abs(a), 1.0)
@@ -199,14 +199,25 @@ def _sign_changes(A0, A1, omega, tau, order, intervals=None):
     return [(ks[i], a[i, j], r_lo[i, j], r_hi[i, j]) for i, j in zip(*np.nonzero(hit))]
 
 
-def _refine(A0, A1, omega, k, lam_k, order, rank, reading):
-    """Brent's method on Re lambda(tau(omega)) between samples k and k+1."""
-    def branch(w):
-        t, _ = _frontier(A0, A1, np.array([w]), rank, reading)
-        lam = taylor_eigenvalues(A0, A1, t, order)[0]
-        return t[0], match_to(np.array([lam_k]), lam[lam.imag > 0])[0]
+def _refine(A0, A1, omega, k, lam_k, order, rank, reading, tau_p=None):
+    """The sign change of Re lambda(tau(omega)) between samples k and k+1, refined.
 
-    w = brentq(lambda w: branch(w)[1].real, omega[k], omega[k + 1], xtol=1e-12)
+    With ``tau_p`` (the order's own critical delay) the primary sign change lies
+    where the frontier passes tau_p, so Brent's method runs on tau(omega) - tau_p,
+    which needs no eigenvalues of the Taylor problem; otherwise on Re lambda itself.
+    """
+    def frontier_at(w):
+        return float(_frontier(A0, A1, np.array([w]), rank, reading)[0][0])
+
+    def branch(w):
+        t = frontier_at(w)
+        lam = _taylor_eigenvalues(A0, A1, t, order, rank)
+        return t, match_to(np.array([lam_k]), lam[lam.imag > 0])[0]
+
+    if tau_p is None:
+        w = brentq(lambda w: branch(w)[1].real, omega[k], omega[k + 1], xtol=1e-12)
+    else:
+        w = brentq(lambda w: frontier_at(w) - tau_p, omega[k], omega[k + 1], xtol=1e-12)
     t, lam = branch(w)
     return w, t, lam
 
@@ -282,7 +293,8 @@ def critical_delay_hybrid(A0, A1, order=None, eps=1e-2, omega_min=None, omega_ma
             intervals = None
         found = []
         for k, lam_k, r_lo, r_hi in _sign_changes(A0, A1, omega, tau, p, intervals):
-            w, t, lam = _refine(A0, A1, omega, k, lam_k, p, rank, reading)
+            w, t, lam = _refine(A0, A1, omega, k, lam_k, p, rank, reading,
+                                tau_p if check_primary else None)
             # Primary: the sign change is the order-p primary crossing itself.
             prim = bool(abs(t - tau_p) <= 1e-8 * tau_p and abs(lam - lam_p) <= 1e-6 * abs(lam_p))
             found.append(Candidate(p, float(t), float(lam.imag), float(w), complex(lam),
@@ -333,12 +345,12 @@ def along_frontier(A0, A1, candidate, omega, reading="paper"):
     """
     omega = np.asarray(omega, dtype=float)
     tau, _ = _frontier(A0, A1, omega, None, _reading(reading))
-    lam = taylor_eigenvalues(A0, A1, tau, candidate.order)
+    lam = _taylor_eigenvalues(A0, A1, tau, candidate.order)
     lam = lam[np.arange(omega.size), np.argmin(np.abs(lam - candidate.eigenvalue), axis=-1)]
     return tau, lam
 
 
-def grid_ranges(A0, A1, prediction, d_omega=None, step_spread=0.0, n=201):
+def grid_ranges(A0, A1, prediction, d_omega=None, step_spread=0.0, n=41):
     """The values a uniform frequency grid of step ``d_omega`` can print, whatever its origin.
 
     The criterion (Eq. 27) and the real parts of Eq. (26) are read at grid samples,

@@ -21,6 +21,7 @@ from scipy.optimize import linprog
 
 from .parameters import AirfoilParameters
 from .published import flatten, load_table, published_numbers
+from .results import table4, table5
 
 __all__ = ["HALF_UNITS", "EXCLUDED", "InputFit", "fit_inputs", "printed_numbers", "computed_numbers"]
 
@@ -47,7 +48,6 @@ def printed_numbers(tables=_TABLES):
 
 def computed_numbers(params, keys):
     """The numbers ``keys`` computed for the airfoil ``params`` (LQR case 1)."""
-    from .results import table4, table5  # the paper layer's own rows, for the same keys
     rows = {"table4": table4(airfoil=params), "table5": table5(airfoil=params)}
     flat = {t: flatten(load_table(t), rows[t]) for t in {t for t, _ in keys}}
     return np.array([flat[t][k][0] for t, k in keys])

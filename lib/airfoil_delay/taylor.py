@@ -22,6 +22,7 @@ invertible whenever the delay-free system is stable; infinite eigenvalues become
 import math
 
 import numpy as np
+from scipy.optimize import brentq
 
 from ._validation import finite_array, finite_scalar
 from .delay import delay_system
@@ -92,10 +93,14 @@ def taylor_eigenvalues(A0, A1, tau, order):
     [-2.0]
     """
     A0, A1 = delay_system(A0, A1)
-    p = _order(order)
-    tau = _taus(tau)
+    return _taylor_eigenvalues(A0, A1, _taus(tau), _order(order))
+
+
+def _taylor_eigenvalues(A0, A1, tau, p, rank=None):
+    """:func:`taylor_eigenvalues` on validated input (no checks: called in inner loops)."""
+    tau = np.asarray(tau, dtype=float)
     n = A0.shape[0]
-    nf = n_finite(A1, p)
+    nf = n + (p - 1) * (np.linalg.matrix_rank(A1) if rank is None else rank)
     D = taylor_coefficients(A0, A1, tau, p)
     # Reversed companion: mu^p I + sum_k D0^-1 D_k mu^(p-k) = 0, mu = 1/s.
     C = np.zeros(tau.shape + (n * p, n * p))
@@ -133,7 +138,7 @@ def track_primary(A0, A1, taus, order):
     taus = _taus(taus)
     if taus.ndim != 1 or taus.size < 2 or taus[0] != 0 or np.any(np.diff(taus) <= 0):
         raise ValueError("taus must be increasing delays starting at 0")
-    lam = taylor_eigenvalues(A0, A1, taus, order)
+    lam = _taylor_eigenvalues(A0, A1, taus, _order(order))
     n = A0.shape[0]
     out = np.empty((taus.size, n), dtype=complex)
     out[0] = np.linalg.eigvals(A0 + A1)
@@ -156,11 +161,11 @@ def taylor_critical_delay(A0, A1, order, tau_max, steps=400):
     eigenvalue : complex
         The primary eigenvalue at ``tau`` (positive imaginary part), ``nan`` if none.
     """
-    from scipy.optimize import brentq
-
+    A0, A1 = delay_system(A0, A1)
+    p = _order(order)
     tau_max = finite_scalar("tau_max", tau_max, low=0.0, low_open=True)
     taus = np.linspace(0.0, tau_max, int(steps) + 1)
-    path = track_primary(A0, A1, taus, order)
+    path = track_primary(A0, A1, taus, p)
     unstable = np.nonzero(np.any((path.real > 0) & (path.imag >= 0), axis=1))[0]
     if unstable.size == 0:
         return math.inf, complex(math.nan, math.nan)
@@ -169,7 +174,7 @@ def taylor_critical_delay(A0, A1, order, tau_max, steps=400):
     start = path[k - 1, j]
 
     def branch(t):
-        return match_to(np.array([start]), taylor_eigenvalues(A0, A1, t, order))[0]
+        return match_to(np.array([start]), _taylor_eigenvalues(A0, A1, t, p))[0]
 
     tau = brentq(lambda t: branch(t).real, taus[k - 1], taus[k], xtol=1e-15)
     return float(tau), complex(branch(tau))
