@@ -406,7 +406,10 @@ def grid_ranges(A0, A1, prediction, d_omega=None, step_spread=0.0, n=41):
     if w[0] <= 0:
         raise ValueError(f"d_omega = {h:g} rad/s reaches omega <= 0 around {c.omega_frontier:g} rad/s")
     tau, lam = along_frontier(A0, A1, c, w, prediction.reading)
-    crit = np.abs(lam.imag - w) / w
+    signed = (lam.imag - w) / w
+    crit = np.abs(signed)
+    if signed.min() < 0 < signed.max():  # Im lambda = omega inside: the criterion reaches 0
+        crit = np.append(crit, 0.0)
     re = lam.real
     # The sample of smaller delay is on the side where Re < 0 (Re grows with tau).
     side = -1.0 if np.mean(re[u < 0]) < np.mean(re[u > 0]) else 1.0
