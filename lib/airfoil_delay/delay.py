@@ -146,8 +146,8 @@ def frontier(A0, A1, omega, rank=None, reading="paper"):
         it jumps where a phase wraps around.
 
     Where ``|mu_k| = 1`` (a crossing) ``|log mu_k| = |arg mu_k|``, so both readings
-    pass through every crossing whose phase ``omega tau`` lies in [0, pi] (all the
-    paper's) and give the same crossings, delay margin and, where a crossing
+    pass through every crossing whose phase ``omega tau`` lies in [0, pi] (those of
+    all the paper's tables) and give the same crossings, delay margin and, where a crossing
     exists, the same hybrid tau_c; elsewhere ``"paper" >= "phase"``. Crossings
     themselves (:func:`frequency_sweep`) are always located on the phase.
 
