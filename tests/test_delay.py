@@ -54,7 +54,7 @@ def test_stable_for_every_delay():
     # x' = -3x - x(t - tau): |A1| < |A0|, delay-independent stability
     assert delay_margin_exact([[-3.0]], [[-1.0]]) == (math.inf, pytest.approx(math.nan, nan_ok=True))
     s = frequency_sweep([[-3.0]], [[-1.0]], 0.01, 100.0)
-    assert s.stable_for_all_delays and math.isinf(s.tau_c) and math.isnan(s.omega_c)
+    assert s.crossing_free and math.isinf(s.tau_c) and math.isnan(s.omega_c)
     with pytest.raises(ValueError, match="stable for every delay"):
         critical_delay_hybrid([[-3.0]], [[-1.0]])
 

@@ -56,16 +56,44 @@ def delay_system(A0, A1, require_stable=True):
     return A0, A1
 
 
-def default_omega_range(A0, A1):
-    """A frequency interval wide enough for the crossings of the paper's systems.
+def _normalise(A0, A1):
+    """A well-scaled equivalent problem: ``B_k = D^-1 A_k D / c``.
 
-    ``[1e-3 w, 4 w]`` with ``w`` the largest modulus of the poles of ``A0`` and
-    ``A0 + A1``; crossings lie where ``|mu| = 1``, which needs ``|j omega I - A0|``
-    no larger than ``|A1|`` in norm, so they cannot be much beyond it.
+    ``D`` is the diagonal balancing of ``|A0| + |A1|`` (powers of 2, so it undoes a
+    change of state units without rounding) and ``c`` the largest modulus of the
+    eigenvalues of ``A0`` and ``A0 + A1``, a time scale that a similarity cannot
+    change (``c > 0``: ``A0 + A1`` is Hurwitz). The delay margin of ``(B0, B1)`` is
+    ``c tau_c`` at frequency ``omega_c / c``.
     """
-    w = max(np.abs(np.linalg.eigvals(A0)).max(), np.abs(np.linalg.eigvals(A0 + A1)).max(), 1.0)
-    w = max(w, np.linalg.norm(A1, 2))
-    return 1e-3 * w, 4.0 * w
+    _, (d, _) = scipy.linalg.matrix_balance(np.abs(A0) + np.abs(A1), permute=False, separate=True)
+    scale = max(np.abs(np.linalg.eigvals(A0 + A1)).max(), np.abs(np.linalg.eigvals(A0)).max())
+    if not scale > 0:  # nilpotent A0 and A0 + A1 (possible only when not required stable)
+        scale = max(np.linalg.norm(A0, 2), np.linalg.norm(A1, 2), 1e-300)
+    ratio = d[None, :] / d[:, None]  # (D^-1 A D)_ij = A_ij d_j / d_i
+    return scale, A0 * ratio / scale, A1 * ratio / scale
+
+
+def _frequency_bound(B0, B1):
+    """Every crossing frequency is below ``||B0|| + ||B1||`` (Frobenius norms, which
+    bound the spectral ones): ``j omega`` is then an eigenvalue of ``B0 + z B1`` with
+    ``|z| = 1``."""
+    return float(np.sqrt(np.sum(B0 * B0)) + np.sqrt(np.sum(B1 * B1)))
+
+
+def default_omega_range(A0, A1):
+    """A frequency interval that holds every crossing: ``[1e-3 w, w]``.
+
+    ``w = ||D^-1 A0 D|| + ||D^-1 A1 D||`` for the diagonal balancing ``D``: a crossing
+    at ``omega`` makes ``j omega`` an eigenvalue of ``A0 + z A1`` with ``|z| = 1``, so
+    ``omega <= w``; balancing makes the bound, like the crossings, independent of
+    the units of the state (and it scales with the unit of time).
+    """
+    A0, A1 = delay_system(A0, A1, require_stable=False)
+    if not np.any(A1):
+        raise ValueError("A1 is zero: the delayed term vanishes, there is no crossing to look for")
+    scale, B0, B1 = _normalise(A0, A1)
+    w = scale * _frequency_bound(B0, B1)
+    return 1e-3 * w, w
 
 
 def _omega_range(omega_min, omega_max, A0, A1):
@@ -205,10 +233,12 @@ class FrequencySweep:
         Refined ``(omega, tau)`` of every imaginary-axis root in the interval,
         with tau the smallest positive delay giving it.
     tau_c, omega_c : float
-        The delay margin over the interval (``inf``, ``nan`` when stable for
-        every delay) and its frequency.
-    stable_for_all_delays : bool
-        Eq. (25): ``|mu| < 1`` over the whole interval.
+        The smallest crossing delay in the interval and its frequency (``inf``,
+        ``nan`` when the interval holds no crossing).
+    crossing_free : bool
+        Eq. (25) on the grid: ``|mu| < 1`` at every sample of the interval. It
+        means "no crossing in this interval", not "stable for every delay"; that
+        needs the whole frequency axis (:func:`delay_margin_exact` certifies it).
     reading : str
         The reading of ``tau`` (crossings do not depend on it).
     """
@@ -219,7 +249,7 @@ class FrequencySweep:
     crossings: np.ndarray
     tau_c: float
     omega_c: float
-    stable_for_all_delays: bool
+    crossing_free: bool
     reading: str = "paper"
 
 
@@ -232,7 +262,7 @@ def frequency_sweep(A0, A1, omega_min=None, omega_max=None, n_omega=4001, readin
         ``y' = A0 y + A1 y(t - tau)``; ``A0 + A1`` must be Hurwitz.
     omega_min, omega_max : float, optional
         The interval of interest, rad/s (0 < omega_min < omega_max); by default
-        :func:`default_omega_range`.
+        :func:`default_omega_range`, which holds every crossing.
     n_omega : int, optional
         Grid size (crossings found on it are refined to machine precision).
     reading : {"paper", "phase"}, optional
@@ -257,33 +287,35 @@ def frequency_sweep(A0, A1, omega_min=None, omega_max=None, n_omega=4001, readin
     """
     A0, A1 = delay_system(A0, A1)
     omega_min, omega_max = _omega_range(omega_min, omega_max, A0, A1)
-    n_omega = int(n_omega)
-    if n_omega < 3:
-        raise ValueError(f"n_omega must be >= 3, got {n_omega}")
+    if isinstance(n_omega, bool) or not isinstance(n_omega, (int, np.integer)) \
+            or not 3 <= n_omega <= 10**7:
+        raise ValueError(f"n_omega must be an integer in [3, 1e7], got {n_omega!r}")
     reading = _reading(reading)
-    r = np.linalg.matrix_rank(A1)
-    omega = np.linspace(omega_min, omega_max, n_omega)
-    tau, mu = _frontier(A0, A1, omega, r, reading)
+    # Work on the balanced, time-normalised problem (mu is the same at omega / c).
+    c, B0, B1 = _normalise(A0, A1)
+    U, V = _low_rank(B1)
+    omega = np.linspace(omega_min, omega_max, int(n_omega))
+    tau, mu = _frontier(B0, B1, omega / c, U.shape[1], reading)
+    tau = tau / c
     modulus = np.abs(mu)
     crossings = []
-    for k in range(r):
+    for k in range(modulus.shape[-1]):
         d = modulus[:, k] - 1.0
         for i in np.nonzero(np.sign(d[1:]) != np.sign(d[:-1]))[0]:
             def h(w, k=k):
-                return np.sort(np.abs(_mu(A0, A1, w)))[::-1][k] - 1.0
-            w = brentq(h, omega[i], omega[i + 1], xtol=1e-14, rtol=4 * np.finfo(float).eps)
-            m = _mu(A0, A1, w)
-            crossings.append((w, _theta(m[np.argmin(np.abs(np.abs(m) - 1.0))]) / w))
-    crossings = np.array(sorted(crossings, key=lambda c: c[1])).reshape(-1, 2)
+                return np.sort(np.abs(_mu(B0, B1, w)))[::-1][k] - 1.0
+            w = brentq(h, omega[i] / c, omega[i + 1] / c, xtol=1e-300, rtol=4 * np.finfo(float).eps)
+            m = _mu(B0, B1, w)
+            crossings.append((w * c, _theta(m[np.argmin(np.abs(np.abs(m) - 1.0))]) / (w * c)))
+    crossings = np.array(sorted(crossings, key=lambda x: x[1])).reshape(-1, 2)
     if crossings.size:
-        tau_c, omega_c = float(crossings[0, 1]), float(crossings[0, 0])
-        stable_all = False
+        tau_c, omega_c, free = float(crossings[0, 1]), float(crossings[0, 0]), False
     elif np.all(modulus < 1.0):
-        tau_c, omega_c, stable_all = math.inf, math.nan, True
+        tau_c, omega_c, free = math.inf, math.nan, True
     else:
         raise ValueError(f"the interval [{omega_min:g}, {omega_max:g}] rad/s brackets no crossing "
                          "(|mu| stays > 1 somewhere without passing 1): widen it")
-    return FrequencySweep(omega, tau, modulus, crossings, tau_c, omega_c, stable_all, reading)
+    return FrequencySweep(omega, tau, modulus, crossings, tau_c, omega_c, free, reading)
 
 
 def _det_and_gradient(A0, A1, omega, tau):
@@ -307,17 +339,91 @@ def characteristic_newton(A0, A1, omega, tau, max_iter=20):
     """Polish an imaginary-axis root ``(omega, tau)`` of Eq. (24) by Newton's method.
 
     Solves the two real equations Re F = Im F = 0 of
-    ``F(omega, tau) = det(j omega I - A0 - A1 exp(-j omega tau))``.
+    ``F(omega, tau) = det(j omega I - A0 - A1 exp(-j omega tau))``. The result is
+    not checked: see :func:`delay_margin_exact`, which verifies it.
     """
     x = np.array([omega, tau], dtype=float)
-    for _ in range(max_iter):
+    for _ in range(int(max_iter)):
         F, (Fw, Ft) = _det_and_gradient(A0, A1, x[0], x[1])
         J = np.array([[Fw.real, Ft.real], [Fw.imag, Ft.imag]])
-        step = np.linalg.solve(J, [-F.real, -F.imag])
+        try:
+            step = np.linalg.solve(J, [-F.real, -F.imag])
+        except np.linalg.LinAlgError:
+            break
+        if not np.all(np.isfinite(step)):
+            break
         x += step
         if np.all(np.abs(step) <= 1e-15 * np.abs(x) + 1e-300):
             break
     return float(x[0]), float(x[1])
+
+
+#: Candidates of the pencil farther than this from the unit circle, or whose
+#: eigenvalue is farther from the imaginary axis (relative), are not crossings.
+_WINDOW = 1e-3
+#: A verified root: smallest singular value of j omega I - B0 - B1 exp(-j omega tau),
+#: relative to ||B0|| + ||B1|| + omega, below this (on the normalised problem).
+_ROOT_RESIDUAL = 1e-9
+
+
+def _residual(B0, B1, omega, tau, bound):
+    n = B0.shape[0]
+    M = 1j * omega * np.eye(n) - B0 - B1 * np.exp(-1j * omega * tau)
+    return np.linalg.svd(M, compute_uv=False)[-1] / (bound + abs(omega))
+
+
+def _canonical(omega, tau):
+    """The same crossing with omega > 0 and the smallest delay tau in [0, 2 pi / omega)."""
+    omega = abs(omega)  # real A0, A1: a root at -j omega for the same delay
+    return omega, float(np.mod(omega * tau, 2 * math.pi) / omega)
+
+
+def _pencil_crossings(B0, B1, tol):
+    """Verified crossings ``[(tau, omega), ...]`` of the normalised problem from the
+    Chen-Gu-Nett pencil, and the candidates that could not be verified although
+    they lie within ``tol`` of the unit circle and of the imaginary axis."""
+    n = B0.shape[0]
+    I = np.eye(n)
+    K0, K1, K2 = np.kron(I, B1), np.kron(B0, I) + np.kron(I, B0), np.kron(B1, I)
+    m = n * n
+    Z, E = np.zeros((m, m)), np.eye(m)
+    z = scipy.linalg.eig(np.block([[Z, E], [-K0, -K1]]), np.block([[E, Z], [Z, K2]]),
+                         right=False)
+    z = z[np.isfinite(z)]
+    z = z[np.abs(np.abs(z) - 1.0) < max(_WINDOW, tol)]
+    bound = _frequency_bound(B0, B1)
+    roots, doubtful, seen = [], [], []
+    for zk in z:
+        for s in np.linalg.eigvals(B0 + zk * B1):
+            if s.imag <= 0 or abs(s.real) > max(_WINDOW, tol) * max(1.0, abs(s)):
+                continue
+            omega, tau = _canonical(s.imag, -np.angle(zk) / s.imag)
+            if any(abs(omega - w) < 1e-9 * omega and abs(tau - t) < 1e-9 * max(tau, 1e-300)
+                   for t, w in seen):
+                continue
+            seen.append((tau, omega))
+            w, t = characteristic_newton(B0, B1, omega, tau)
+            if math.isfinite(w) and math.isfinite(t) and w != 0:
+                w, t = _canonical(w, t)
+                if _residual(B0, B1, w, t, bound) < _ROOT_RESIDUAL:
+                    roots.append((t, w))
+                    continue
+            if abs(abs(zk) - 1.0) < tol and abs(s.real) < tol * max(1.0, abs(s)):
+                doubtful.append((tau, omega))
+    return roots, doubtful
+
+
+def _sweep_certificate(B0, B1, n=4001):
+    """Largest spectral radius of (j omega I - B0)^-1 B1 over (0, bound], and where.
+
+    Above the bound |mu| < 1 (a crossing would lie there otherwise); a geometric grid
+    of ``n`` samples from 1e-8 bound covers the rest.
+    """
+    bound = _frequency_bound(B0, B1)
+    omega = np.geomspace(1e-8 * bound, bound, n)
+    rho = np.abs(_mu(B0, B1, omega)).max(axis=-1)
+    k = int(np.argmax(rho))
+    return float(rho[k]), float(omega[k])
 
 
 def delay_margin_exact(A0, A1, tol=1e-6):
@@ -327,23 +433,41 @@ def delay_margin_exact(A0, A1, tol=1e-6):
     eigenvalue of ``A0 + z A1`` and ``-j omega`` one of ``A0 + z^-1 A1``, with
     ``z = exp(-j omega tau)``; hence ``det(z^2 (A1 (x) I) + z (A0 (+) A0) + I (x) A1) = 0``.
     Its unimodular eigenvalues (a 2n² generalized eigenproblem) give every
-    crossing frequency without a frequency grid; each is polished by Newton's
-    method on Eq. (24).
+    crossing frequency without a frequency grid.
+
+    The answer does not depend on the units: the problem is first balanced (a
+    diagonal similarity, which undoes a change of state units) and its time scaled
+    by a spectral quantity. Every answer is verified: each crossing is polished by
+    Newton's method on Eq. (24) and kept only if ``j omega I - A0 - A1 exp(-j omega
+    tau)`` is then singular to rounding; "stable for every delay" (``inf``) is
+    returned only when, besides the pencil, the spectral radius of
+    ``(j omega I - A0)^-1 A1`` stays below 1 over the whole frequency axis (Eq. 25,
+    up to a bound above which no crossing can lie). Otherwise a ``ValueError``.
 
     Parameters
     ----------
     A0, A1 : (n, n) array_like
-        ``A0 + A1`` must be Hurwitz.
+        Real; ``A0 + A1`` must be Hurwitz.
     tol : float, optional
-        Distance to the unit circle, and to the imaginary axis, accepted before polishing.
+        In (0, 1e-2]: a candidate of the pencil within ``tol`` of the unit circle and
+        of the imaginary axis (relative, on the normalised problem) must verify as
+        a root, or the call fails.
 
     Returns
     -------
     tau_c : float
         The delay margin (s): stable for ``0 <= tau < tau_c``; ``inf`` when stable
-        for every delay.
+        for every delay (certified as above).
     omega_c : float
-        Angular frequency of the crossing root (rad/s); ``nan`` when ``tau_c`` is inf.
+        Angular frequency of the crossing root (rad/s, > 0); ``nan`` when ``tau_c``
+        is inf.
+
+    Raises
+    ------
+    ValueError
+        On bad input, or when the answer cannot be verified (a near-crossing that
+        does not polish into a root, or a spectral radius reaching 1 with no
+        crossing found).
 
     Examples
     --------
@@ -352,31 +476,20 @@ def delay_margin_exact(A0, A1, tol=1e-6):
     (True, 3.0)
     """
     A0, A1 = delay_system(A0, A1)
-    n = A0.shape[0]
-    I = np.eye(n)
-    K0, K1, K2 = np.kron(I, A1), np.kron(A0, I) + np.kron(I, A0), np.kron(A1, I)
-    m = n * n
-    Z, E = np.zeros((m, m)), np.eye(m)
-    z = scipy.linalg.eig(np.block([[Z, E], [-K0, -K1]]), np.block([[E, Z], [Z, K2]]),
-                         right=False)
-    z = z[np.isfinite(z)]
-    z = z[np.abs(np.abs(z) - 1.0) < tol]
-    scale = max(1.0, np.abs(np.linalg.eigvals(A0)).max())
-    best = (math.inf, math.nan)
-    seen = []
-    for zk in z:
-        for s in np.linalg.eigvals(A0 + zk * A1):
-            if s.imag <= 0 or abs(s.real) > tol * scale:
-                continue
-            omega = s.imag
-            tau = np.mod(-np.angle(zk), 2 * math.pi) / omega
-            if any(abs(omega - w) < 1e-9 * omega and abs(tau - t) < 1e-9 * max(tau, 1e-300)
-                   for w, t in seen):
-                continue
-            seen.append((omega, tau))
-            omega, tau = characteristic_newton(A0, A1, omega, tau)
-            # The smallest delay of this crossing frequency (theta in [0, 2 pi)).
-            tau = np.mod(omega * tau, 2 * math.pi) / omega
-            if tau < best[0]:
-                best = (float(tau), float(omega))
-    return best
+    tol = finite_scalar("tol", tol, low=0.0, low_open=True, high=1e-2)
+    c, B0, B1 = _normalise(A0, A1)
+    if not np.any(B1):
+        return math.inf, math.nan  # no delayed term: A0 = A0 + A1 is Hurwitz for every delay
+    roots, doubtful = _pencil_crossings(B0, B1, tol)
+    if doubtful and (not roots or min(t for t, _ in doubtful) < min(t for t, _ in roots)):
+        raise ValueError(f"a near-crossing of the pencil at omega = {doubtful[0][1] * c:.6g} rad/s "
+                         "does not polish into a root: the delay margin cannot be verified")
+    if not roots:
+        rho, w = _sweep_certificate(B0, B1)
+        if rho >= 1.0 - 1e-9:
+            raise ValueError("the pencil finds no crossing but the spectral radius of "
+                             f"(j omega I - A0)^-1 A1 reaches {rho:.6g} at omega = {w * c:.6g} "
+                             "rad/s: the delay margin cannot be certified")
+        return math.inf, math.nan
+    tau, omega = min(roots)
+    return float(tau / c), float(omega * c)

@@ -1,0 +1,76 @@
+"""The delay margin does not depend on units: state scaling and time scaling (issue 9)."""
+import math
+
+import numpy as np
+import pytest
+
+from airfoil_delay import design_lqr, join_gain, state_space
+from airfoil_delay.delay import delay_margin_exact, frequency_sweep
+from airfoil_delay.published import load_table
+
+
+def _paper_systems():
+    d = design_lqr(30.0)
+    A, B = state_space(30.0)
+    systems = [("LQR 30 m/s", d.A, -d.B @ d.G)]
+    systems += [(f"Table 8 {r['case']}", A, -B @ join_gain(r["f"], r["g"]))
+                for r in load_table("table8")["rows"]]
+    return systems
+
+
+def _random_systems(count, seed):
+    """Random 4-state systems y' = A0 y + A1 y(t - tau), A1 of rank 2, A0 + A1 Hurwitz."""
+    rng = np.random.default_rng(seed)
+    out = []
+    while len(out) < count:
+        A0 = rng.normal(size=(4, 4))
+        A1 = 2.0 * rng.normal(size=(4, 2)) @ rng.normal(size=(2, 4))
+        shift = np.linalg.eigvals(A0 + A1).real.max() + rng.uniform(0.1, 1.0)
+        out.append((f"random {len(out)}", A0 - shift * np.eye(4), A1))
+    return out
+
+
+def _scaled(A0, A1, T, c):
+    Ti = np.linalg.inv(T)
+    return c * T @ A0 @ Ti, c * T @ A1 @ Ti
+
+
+def _same(a, b, rel=1e-9):
+    return (math.isinf(a) and math.isinf(b)) or abs(a - b) <= rel * abs(b)
+
+
+@pytest.mark.parametrize("name, A0, A1", _paper_systems() + _random_systems(40, seed=9),
+                         ids=lambda x: x if isinstance(x, str) else "")
+def test_delay_margin_is_unit_free(name, A0, A1):
+    rng = np.random.default_rng(abs(hash(name)) % 2**32)
+    tau0, omega0 = delay_margin_exact(A0, A1)
+    sweep0 = frequency_sweep(A0, A1).tau_c if math.isfinite(tau0) else None
+    scalings = [np.diag([1, 1e3, 1, 1e3]), np.diag([1e3, 1e3, 1, 1]), np.diag([1e-3, 1, 1e3, 1])]
+    scalings += [np.diag(10.0 ** rng.uniform(-3, 3, 4)) for _ in range(4)]
+    times = [1e-6, 1e-3, 3e4, 1e6] + list(10.0 ** rng.uniform(-6, 6, 3))
+    for T in scalings:
+        for c in times:
+            B0, B1 = _scaled(A0, A1, T, c)
+            tau, omega = delay_margin_exact(B0, B1)
+            assert _same(tau * c, tau0), (name, T.diagonal(), c, tau * c, tau0)
+            if math.isfinite(tau0):
+                assert omega / c == pytest.approx(omega0, rel=1e-9)
+                assert _same(frequency_sweep(B0, B1).tau_c * c, sweep0)
+    if math.isfinite(tau0):
+        assert tau0 > 0 and omega0 > 0 and _same(sweep0, tau0, 1e-9)
+
+
+def test_stable_for_every_delay_is_certified():
+    """x' = -2x + x(t - tau) is stable for every delay: |mu| = 1/|j w + 2| < 1."""
+    for c in (1e-6, 1.0, 1e6):
+        tau, omega = delay_margin_exact([[-2.0 * c]], [[1.0 * c]])
+        assert math.isinf(tau) and math.isnan(omega)
+    s = frequency_sweep([[-2.0]], [[1.0]])
+    assert s.crossing_free and math.isinf(s.tau_c)
+
+
+def test_tol_is_validated():
+    A0, A1 = design_lqr(30.0).A, -design_lqr(30.0).B @ design_lqr(30.0).G
+    for bad in (-1, 0, math.nan, 0.5, 1j):
+        with pytest.raises(ValueError, match="tol"):
+            delay_margin_exact(A0, A1, tol=bad)
