@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-__all__ = ["finite_scalar", "finite_array", "square_matrix", "speeds"]
+__all__ = ["finite_scalar", "finite_array", "square_matrix", "speeds", "integer", "matrix"]
 
 
 def finite_scalar(name, value, *, low=None, high=None, low_open=False, high_open=False):
@@ -15,8 +15,10 @@ def finite_scalar(name, value, *, low=None, high=None, low_open=False, high_open
 
     ``low``/``high`` are inclusive bounds unless ``low_open``/``high_open``.
     """
+    if isinstance(value, (complex, np.complexfloating)) and value.imag != 0:
+        raise ValueError(f"{name} must be a real number, got {value!r}")
     try:
-        x = float(value)
+        x = float(np.real(value)) if isinstance(value, (complex, np.complexfloating)) else float(value)
     except (TypeError, ValueError):
         raise ValueError(f"{name} must be a real number, got {value!r}") from None
     if not math.isfinite(x):
@@ -29,9 +31,21 @@ def finite_scalar(name, value, *, low=None, high=None, low_open=False, high_open
 
 
 def finite_array(name, value, *, dtype=float, ndim=None):
-    """Return ``value`` as an ndarray after checking that every entry is finite."""
+    """Return ``value`` as an ndarray after checking that every entry is finite.
+
+    With a real ``dtype`` (the default), complex input is refused rather than cast
+    (numpy would drop the imaginary part with only a warning).
+    """
     try:
-        a = np.asarray(value, dtype=dtype)
+        raw = np.asarray(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be an array of numbers") from None
+    if np.iscomplexobj(raw) and not np.issubdtype(np.dtype(dtype), np.complexfloating):
+        if np.any(np.imag(raw) != 0):
+            raise ValueError(f"{name} must be real, got complex values")
+        raw = np.real(raw)
+    try:
+        a = np.asarray(raw, dtype=dtype)
     except (TypeError, ValueError):
         raise ValueError(f"{name} must be an array of numbers") from None
     if ndim is not None and a.ndim != ndim:
@@ -42,10 +56,12 @@ def finite_array(name, value, *, dtype=float, ndim=None):
 
 
 def square_matrix(name, value, n=None, *, dtype=float):
-    """Return a finite square matrix, of size ``n`` when given."""
+    """Return a finite square matrix (at least 1 x 1), of size ``n`` when given."""
     a = finite_array(name, value, dtype=dtype, ndim=2)
     if a.shape[0] != a.shape[1]:
         raise ValueError(f"{name} must be square, got shape {a.shape}")
+    if a.shape[0] == 0:
+        raise ValueError(f"{name} must be at least 1 x 1, got shape {a.shape}")
     if n is not None and a.shape[0] != n:
         raise ValueError(f"{name} must be {n}x{n}, got shape {a.shape}")
     return a
@@ -57,3 +73,26 @@ def speeds(value, name="V"):
     if np.any(v < 0):
         raise ValueError(f"{name} (flow speed, m/s) must be >= 0, got min {v.min()!r}")
     return v
+
+
+def matrix(name, value, shape):
+    """Return a finite real matrix of the given shape (``None`` for a free dimension)."""
+    a = finite_array(name, value, ndim=2)
+    if any(want is not None and got != want for got, want in zip(a.shape, shape)):
+        want = " x ".join("any" if w is None else str(w) for w in shape)
+        raise ValueError(f"{name} must be {want}, got shape {a.shape}")
+    return a
+
+
+def integer(name, value, *, low=None, high=None):
+    """Return ``value`` as an int after checking it is an integer in ``[low, high]``."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        if isinstance(value, (float, np.floating)) and float(value).is_integer():
+            value = int(value)
+        else:
+            raise ValueError(f"{name} must be an integer, got {value!r}")
+    value = int(value)
+    if (low is not None and value < low) or (high is not None and value > high):
+        bounds = f"[{low if low is not None else '-inf'}, {high if high is not None else 'inf'}]"
+        raise ValueError(f"{name} must be an integer in {bounds}, got {value}")
+    return value

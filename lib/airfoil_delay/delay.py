@@ -26,7 +26,7 @@ import numpy as np
 import scipy.linalg
 from scipy.optimize import brentq
 
-from ._validation import finite_array, finite_scalar, square_matrix
+from ._validation import finite_array, finite_scalar, integer, square_matrix
 
 __all__ = ["delay_system", "FrequencySweep", "frequency_sweep", "frontier", "delay_margin_exact",
            "characteristic_newton", "default_omega_range", "READINGS"]
@@ -342,8 +342,14 @@ def characteristic_newton(A0, A1, omega, tau, max_iter=20):
     ``F(omega, tau) = det(j omega I - A0 - A1 exp(-j omega tau))``. The result is
     not checked: see :func:`delay_margin_exact`, which verifies it.
     """
+    A0, A1 = delay_system(A0, A1, require_stable=False)
+    return _newton(A0, A1, finite_scalar("omega", omega), finite_scalar("tau", tau),
+                   integer("max_iter", max_iter, low=1, high=1000))
+
+
+def _newton(A0, A1, omega, tau, max_iter=20):
     x = np.array([omega, tau], dtype=float)
-    for _ in range(int(max_iter)):
+    for _ in range(max_iter):
         F, (Fw, Ft) = _det_and_gradient(A0, A1, x[0], x[1])
         J = np.array([[Fw.real, Ft.real], [Fw.imag, Ft.imag]])
         try:
@@ -402,7 +408,7 @@ def _pencil_crossings(B0, B1, tol):
                    for t, w in seen):
                 continue
             seen.append((tau, omega))
-            w, t = characteristic_newton(B0, B1, omega, tau)
+            w, t = _newton(B0, B1, omega, tau)
             if math.isfinite(w) and math.isfinite(t) and w != 0:
                 w, t = _canonical(w, t)
                 if _residual(B0, B1, w, t, bound) < _ROOT_RESIDUAL:

@@ -264,7 +264,10 @@ def critical_delay_hybrid(A0, A1, order=None, eps=1e-2, omega_min=None, omega_ma
     A0, A1 = delay_system(A0, A1)
     eps = finite_scalar("eps", eps, low=0.0, low_open=True)
     reading = _reading(reading)
-    tried = [_order(order)] if order is not None else [_order(p) for p in orders]
+    if order is None and (isinstance(orders, (str, bytes)) or not hasattr(orders, "__iter__")
+                          or len(list(orders)) == 0):
+        raise ValueError(f"orders must be a non-empty sequence of integers >= 1, got {orders!r}")
+    tried = [_order(order)] if order is not None else sorted({_order(p) for p in orders})
     tau_x, omega_x = delay_margin_exact(A0, A1)
     if math.isinf(tau_x):
         raise ValueError("the system is stable for every delay: no critical delay to predict")

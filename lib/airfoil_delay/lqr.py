@@ -9,8 +9,9 @@ import math
 
 import control
 import numpy as np
+import scipy.linalg
 
-from ._validation import finite_array, finite_scalar, square_matrix
+from ._validation import finite_array, finite_scalar, integer, matrix, square_matrix
 from .model import state_space
 from .tracking import track_eigenvalues
 
@@ -37,9 +38,13 @@ def bryson(maxima):
     >>> bryson([0.01, 0.01, math.inf, math.inf]).diagonal().round(6).tolist()
     [10000.0, 10000.0, 0.0, 0.0]
     """
-    x = np.asarray(maxima, dtype=float)
-    if x.ndim != 1 or x.size == 0 or np.any(np.isnan(x)) or np.any(x <= 0):
-        raise ValueError("Bryson maxima must be a 1-D array of values > 0 (math.inf for no weight)")
+    try:
+        raw = np.asarray(maxima)
+        x = np.asarray(maxima, dtype=float) if not np.iscomplexobj(raw) else None
+    except (TypeError, ValueError):
+        x = None
+    if x is None or x.ndim != 1 or x.size == 0 or np.any(np.isnan(x)) or np.any(x <= 0):
+        raise ValueError("Bryson maxima must be a 1-D array of real values > 0 (math.inf for no weight)")
     return np.diag((1.0 / x) ** 2)  # (1/x)^2 keeps 1/0.1^2 = 100 exact
 
 
@@ -92,11 +97,22 @@ def _weighting(weighting):
 
 
 def _stabilisable(A, B):
-    """PBH test on the closed right half-plane: rank [lambda I - A, B] = n."""
+    """PBH test on the closed right half-plane: rank [lambda I - A, B] = n.
+
+    The test runs on the balanced system, each block scaled to unit norm, so that
+    its tolerance does not depend on the units of the state or of time (at high
+    speed the entries of A span twelve orders of magnitude).
+    """
     n = A.shape[0]
+    _, (d, _) = scipy.linalg.matrix_balance(np.abs(A) + np.abs(B) @ np.ones((B.shape[1], n)),
+                                            permute=False, separate=True)
+    A, B = A * (d[None, :] / d[:, None]), B / d[:, None]
+    nB = max(np.linalg.norm(B, 2), np.finfo(float).tiny)  # B = 0 leaves [M, 0]: rank-deficient
     for lam in np.linalg.eigvals(A):
         if lam.real >= 0:
-            s = np.linalg.svd(np.hstack([lam * np.eye(n) - A, B]), compute_uv=False)
+            M = lam * np.eye(n) - A
+            s = np.linalg.svd(np.hstack([M / max(np.linalg.norm(M, 2), np.finfo(float).tiny), B / nB]),
+                              compute_uv=False)
             if s[-1] <= 1e-10 * s[0]:
                 return False, lam
     return True, None
@@ -150,8 +166,10 @@ def lqr_gain(A, B, Q, R):
     except Exception as err:  # slycot/scipy raise various types
         raise ValueError(f"the LQR Riccati equation has no stabilising solution: {err}") from None
     G = np.asarray(G, dtype=float)
-    # A pole within round-off of the imaginary axis is not stabilised in any useful sense.
-    if np.max(np.linalg.eigvals(A - B @ G).real) >= -1e-8 * max(1.0, np.linalg.norm(A)):
+    # A pole within round-off of the imaginary axis (relative to its own size, so that
+    # the test does not depend on units) is not stabilised in any useful sense.
+    closed = np.linalg.eigvals(A - B @ G)
+    if np.max(closed.real / np.maximum(np.abs(closed), np.finfo(float).tiny)) >= -1e-10:
         raise ValueError("the LQR gain does not stabilise the system: (Q, A) is not "
                          "detectable on the unstable modes; weight more states")
     return G
@@ -184,9 +202,25 @@ def join_gain(f, g):
     return np.hstack([g.T, f.T])
 
 
+def _plant_and_gain(A, B, G):
+    """Validated ``A`` (n x n), ``B`` (n x m) and ``G`` (m x n)."""
+    A = square_matrix("A", A)
+    n = A.shape[0]
+    B = matrix("B", B, (n, None))
+    G = matrix("G", G, (B.shape[1], n))
+    return A, B, G
+
+
 def closed_loop_poles(A, B, G):
-    """Eigenvalues of ``A - B G`` (the controlled system without delay)."""
-    return np.linalg.eigvals(np.asarray(A) - np.asarray(B) @ np.asarray(G))
+    """Eigenvalues of ``A - B G`` (the controlled system without delay).
+
+    Raises
+    ------
+    ValueError
+        Unless ``A`` is n x n, ``B`` n x m and ``G`` m x n, real and finite.
+    """
+    A, B, G = _plant_and_gain(A, B, G)
+    return np.linalg.eigvals(A - B @ G)
 
 
 def associate_poles(A, B, G, steps=400):
@@ -195,14 +229,21 @@ def associate_poles(A, B, G, steps=400):
     The poles of ``A - s B G`` are followed by continuity for ``s`` from 0 to 1;
     this is how a controlled pair is "associated" with an uncontrolled mode.
 
+    Parameters
+    ----------
+    A, B, G : arrays
+        ``A`` n x n, ``B`` n x m, ``G`` m x n.
+    steps : int, optional
+        Steps of the homotopy, in [10, 1e5].
+
     Returns
     -------
     open_loop, closed_loop : (n,) complex ndarrays
         ``closed_loop[k]`` is where ``open_loop[k]`` ends.
     """
-    A = np.asarray(A, dtype=float)
-    BG = np.asarray(B, dtype=float) @ np.asarray(G, dtype=float)
-    s = np.linspace(0.0, 1.0, int(steps) + 1)[:, None, None]
+    A, B, G = _plant_and_gain(A, B, G)
+    BG = B @ G
+    s = np.linspace(0.0, 1.0, integer("steps", steps, low=10, high=10**5) + 1)[:, None, None]
     path = track_eigenvalues(np.linalg.eigvals(A[None] - s * BG[None]))
     return path[0], path[-1]
 

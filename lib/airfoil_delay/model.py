@@ -202,7 +202,9 @@ def flutter_speed(params=None, v_max=200.0):
     ----------
     params : AirfoilParameters, optional
     v_max : float, optional
-        Highest speed searched, m/s (> 0).
+        Highest speed searched, m/s (> 0, at most 1e7). The search grid is fine at
+        any ``v_max``: steps of at most 0.05 m/s up to 10 m/s, then 0.1 % of the speed,
+        so an instability narrower than that may be missed.
 
     Returns
     -------
@@ -222,8 +224,10 @@ def flutter_speed(params=None, v_max=200.0):
     >>> round(V_f, 2), round(omega_f, 2)
     (23.46, 24.32)
     """
-    v_max = finite_scalar("v_max", v_max, low=0.0, low_open=True)
-    grid = np.linspace(0.0, v_max, 801)
+    v_max = finite_scalar("v_max", v_max, low=0.0, low_open=True, high=1e7)
+    low = np.linspace(0.0, min(v_max, 10.0), 201)
+    grid = low if v_max <= 10.0 else np.concatenate(
+        [low, np.geomspace(10.0, v_max, int(math.ceil(math.log(v_max / 10.0) / math.log1p(1e-3))) + 1)[1:]])
     f = _abscissa_oscillatory(grid, params)
     if f[0] >= 0:
         raise ValueError("the uncontrolled airfoil is not stable at V = 0: no flutter speed")
@@ -291,6 +295,8 @@ def frequency_crossing(params=None, v_min=None, v_max=60.0, dv=0.05):
     v_min = finite_scalar("v_min", v_min, low=0.0)
     v_max = finite_scalar("v_max", v_max, low=v_min, low_open=True)
     dv = finite_scalar("dv", dv, low=0.0, low_open=True)
+    if (v_max - v_min) / dv > 1e6:
+        raise ValueError(f"dv = {dv:g} m/s gives more than 1e6 speeds on [{v_min:g}, {v_max:g}] m/s")
     grid = np.arange(v_min, v_max + dv / 2, dv)
     br = mode_branches(grid, params)
     d = br.lambda_I.imag - br.lambda_II.imag

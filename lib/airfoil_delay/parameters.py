@@ -23,7 +23,7 @@ _FIELDS = {
 }
 
 
-@dataclasses.dataclass(frozen=True)
+@dataclasses.dataclass(frozen=True, init=False)
 class AirfoilParameters:
     """Parameters of the two-degree-of-freedom airfoil, defaulting to Table 1.
 
@@ -42,7 +42,7 @@ class AirfoilParameters:
     Raises
     ------
     ValueError
-        If a field is not finite or outside its allowed range.
+        If a field is unknown, not finite or outside its allowed range.
 
     Examples
     --------
@@ -64,6 +64,15 @@ class AirfoilParameters:
     rho_a: float = 1.225
     I_cg: float = 0.0517
     x_cg: float = 0.0873
+
+    def __init__(self, **fields):
+        unknown = sorted(set(fields) - set(_FIELDS))
+        if unknown:
+            raise ValueError(f"AirfoilParameters has no field {', '.join(unknown)}; its fields are "
+                             f"{', '.join(_FIELDS)} (Table 1)")
+        for f in dataclasses.fields(self):
+            object.__setattr__(self, f.name, fields.get(f.name, f.default))
+        self.__post_init__()
 
     def __post_init__(self):
         for name, (low, low_open, meaning) in _FIELDS.items():

@@ -28,7 +28,8 @@ import math
 
 import numpy as np
 
-from ._validation import finite_array, finite_scalar, square_matrix
+from ._validation import finite_array, finite_scalar, integer, matrix, square_matrix
+from .tracking import match_to
 
 __all__ = ["Placement", "Families", "placement_families", "robust_place", "place_knv0",
            "paper_poles", "perturbed_poles", "correlation", "correlation_matrix",
@@ -135,13 +136,14 @@ def place_knv0(A, B, poles, sweeps=5, rotate=None):
     B = finite_array("B", B, ndim=2)
     if B.shape[0] != n:
         raise ValueError(f"B must have {n} rows to match A, got shape {B.shape}")
-    sweeps = int(sweeps)
-    if sweeps < 0:
-        raise ValueError(f"sweeps must be >= 0, got {sweeps}")
+    sweeps = integer("sweeps", sweeps, low=0, high=10**4)
     U, s, vh = np.linalg.svd(B)
     m = int(np.sum(s > 100 * _EPS * s[0])) if s.size and s[0] > 0 else 0
     if m == 0:
         raise ValueError("B has rank 0: nothing can be placed")
+    if m != B.shape[1]:
+        raise ValueError(f"B must have full column rank (m <= n = {n} independent inputs), "
+                         f"got shape {B.shape} of rank {m}")
     p = _check_poles(poles, n, m)
     for lam in np.linalg.eigvals(A):  # PBH: every mode must be reachable
         sv = np.linalg.svd(np.hstack([lam * np.eye(n) - A, B]), compute_uv=False)
@@ -206,10 +208,20 @@ def place_knv0(A, B, poles, sweeps=5, rotate=None):
     return _finish(A, B, np.real(G), X, order)
 
 
+#: Largest distance between achieved and requested poles, relative to max(1, |pole|).
+PLACEMENT_TOLERANCE = 1e-6
+
+
 def _finish(A, B, G, X, order):
-    from .tracking import match_to
     achieved = match_to(order, np.linalg.eigvals(A - B @ G))
-    return Placement(G=G, X=X, poles=order, condition=float(np.linalg.cond(X)), achieved=achieved)
+    error = np.abs(achieved - order) / np.maximum(1.0, np.abs(order))
+    condition = float(np.linalg.cond(X))
+    if not error.max() <= PLACEMENT_TOLERANCE:
+        raise ValueError(f"the poles cannot be placed accurately (cond(X) = {condition:.3g}): requested "
+                         f"{np.array2string(order, precision=6)}, achieved "
+                         f"{np.array2string(achieved, precision=6)} (relative error {error.max():.2g} > "
+                         f"{PLACEMENT_TOLERANCE:g}); nearly repeated poles need distinct eigenvectors")
+    return Placement(G=G, X=X, poles=order, condition=condition, achieved=achieved)
 
 
 def robust_place(A, B, poles, sweeps=5, rotate=None):
@@ -223,38 +235,49 @@ def robust_place(A, B, poles, sweeps=5, rotate=None):
 
 def eigenvector_condition(A, B, G):
     """``cond(X)`` of the closed-loop eigenvectors of ``A - B G`` (unit columns)."""
-    _, X = np.linalg.eig(np.asarray(A) - np.asarray(B) @ np.asarray(G))
+    A = square_matrix("A", A)
+    B = matrix("B", B, (A.shape[0], None))
+    G = matrix("G", G, (B.shape[1], A.shape[0]))
+    _, X = np.linalg.eig(A - B @ G)
     return float(np.linalg.cond(X / np.linalg.norm(X, axis=0)))
 
 
 def paper_poles(A, gamma=-1.0):
     """The closed-loop poles of Eq. (16) for the uncontrolled matrix ``A``.
 
-    The stable pair is kept; the unstable pair ``lambda_{1,2}`` (largest real part)
-    gets its real part scaled by ``gamma`` (< 0 for a stabilising design).
+    The unstable oscillatory pair ``lambda_{1,2}`` gets its real part scaled by
+    ``gamma`` (< 0 for a stabilising design); every other pole is kept.
 
     Returns
     -------
-    (4,) complex ndarray
-        ``[lambda_1, conj(lambda_1), lambda_3, conj(lambda_3)]`` (lambda_1: Im > 0).
+    (n,) complex ndarray
+        ``[lambda_1, conj(lambda_1), ...]`` (lambda_1: Im > 0), then the kept poles:
+        for the airfoil ``[lambda_1, conj(lambda_1), lambda_3, conj(lambda_3)]``.
 
     Raises
     ------
     ValueError
-        If ``gamma >= 0`` or the uncontrolled system is already stable (Eq. 16
-        needs an unstable pair to move).
+        If ``A`` is not a finite square matrix, ``gamma >= 0``, or ``A`` has no
+        unstable oscillatory pair, or other unstable poles that Eq. (16) would keep.
     """
+    A = square_matrix("A", A)
     gamma = finite_scalar("gamma", gamma, high=0.0, high_open=True)
-    lam = np.linalg.eigvals(np.asarray(A, dtype=float))
-    up = lam[lam.imag > 0]
-    if up.size != 2:
-        raise ValueError("Eq. (16) needs two oscillatory pole pairs")
+    lam = np.linalg.eigvals(A)
+    tiny = 1e-12 * max(1.0, np.abs(lam).max())
+    up = lam[lam.imag > tiny]
+    if up.size == 0:
+        raise ValueError("Eq. (16) needs an oscillatory pole pair; A has none")
     up = up[np.argsort(-up.real)]
     if up[0].real <= 0:
         raise ValueError("the uncontrolled system is stable: Eq. (16) has no unstable pair "
                          f"to move (its rightmost pole has real part {up[0].real:.4g})")
+    kept = np.concatenate([np.concatenate([[u, u.conj()] for u in up[1:]]) if up.size > 1 else [],
+                           np.sort(lam[np.abs(lam.imag) <= tiny].real)])
+    if np.any(kept.real >= 0):
+        raise ValueError("Eq. (16) moves one unstable pair; A has other poles with real part >= 0 "
+                         f"({kept[kept.real >= 0]}) that it would keep")
     l1 = gamma * up[0].real + 1j * up[0].imag
-    return np.array([l1, l1.conj(), up[1], up[1].conj()])
+    return np.concatenate([[l1, l1.conj()], kept]).astype(complex)
 
 
 def perturbed_poles(poles, epsilon):
@@ -266,17 +289,31 @@ def perturbed_poles(poles, epsilon):
 
 def correlation(Ga, Gb):
     """The correlation coefficient r_ab of Eq. (28) between two gain matrices."""
-    a = np.asarray(Ga, dtype=float).ravel()
-    b = np.asarray(Gb, dtype=float).ravel()
-    a, b = a - a.mean(), b - b.mean()
-    return float(a @ b / math.sqrt((a @ a) * (b @ b)))
+    return float(correlation_matrix([Ga, Gb])[0, 1])
 
 
 def correlation_matrix(gains):
-    """r_ab of Eq. (28) for every pair of a stack of gains, shape (N, N)."""
-    g = np.asarray(gains, dtype=float).reshape(len(gains), -1)
+    """r_ab of Eq. (28) for every pair of a stack of gains, shape (N, N).
+
+    Raises
+    ------
+    ValueError
+        Unless the gains are real, finite, of one shape, and none is constant (its
+        deviation from its mean would be zero: r_ab is undefined).
+    """
+    try:
+        shapes = {np.shape(g) for g in gains}
+    except TypeError:
+        raise ValueError("gains must be a sequence of gain matrices") from None
+    if len(shapes) != 1:
+        raise ValueError(f"the gains must all have the same shape, got {sorted(shapes)}")
+    g = finite_array("gains", gains)
+    g = g.reshape(g.shape[0], -1)
     g = g - g.mean(axis=1, keepdims=True)
-    g = g / np.linalg.norm(g, axis=1, keepdims=True)
+    norm = np.linalg.norm(g, axis=1, keepdims=True)
+    if np.any(norm == 0):
+        raise ValueError("a constant gain has no correlation coefficient (Eq. 28 divides by 0)")
+    g = g / norm
     return g @ g.T
 
 
@@ -306,24 +343,54 @@ class Families:
     counts: dict
 
 
-def placement_families(A, B, poles, n_starts=40, sweeps=50, seed=0):
+def _moved_frequency(A, poles):
+    """|Im| of the one placed pair that is not a pole of ``A`` (lambda_1 of Eq. 16)."""
+    lam = np.linalg.eigvals(A)
+    p = np.asarray(poles, dtype=complex)
+    scale = max(1.0, np.abs(lam).max())
+    moved = [z for z in p[p.imag > 1e-12 * scale]
+             if np.min(np.abs(lam - z)) > 1e-8 * max(1.0, abs(z))]
+    if len(moved) != 1:
+        raise ValueError(f"omega_0 is ambiguous: {len(moved)} placed pole pairs differ from the poles "
+                         "of A (Eq. 16 moves exactly one); give omega_0")
+    return float(abs(moved[0].imag))
+
+
+def placement_families(A, B, poles, n_starts=40, sweeps=50, seed=0, omega_0=None):
     """Run KNV method 0 from random rotations of the null-space bases, to convergence.
 
     Every converged solution has the same robustness measure cond(X), yet they
     fall into two families with very different critical delays; they are told
     apart by the sign of Delta omega_c = (omega_c - omega_0) / omega_0.
 
+    Parameters
+    ----------
+    A, B, poles : see :func:`place_knv0`
+    n_starts : int, optional
+        Random starts, in [2, 1e5].
+    sweeps : int, optional
+        Sweeps of method 0 from each start.
+    seed : int, optional
+    omega_0 : float, optional
+        The frequency Delta omega_c is measured from, rad/s (> 0): by default that of
+        the one placed pair that is not a pole of ``A`` (lambda_1 of Eq. 16), in
+        whatever order the poles are given.
+
     Raises
     ------
     ValueError
-        If one of the two families is not found from the starts tried.
+        On bad input, an ambiguous omega_0, or if one of the two families is not
+        found from the starts tried.
     """
     from .delay import delay_margin_exact
 
+    A = square_matrix("A", A)
+    n_starts = integer("n_starts", n_starts, low=2, high=10**5)
+    omega_0 = (_moved_frequency(A, poles) if omega_0 is None
+               else finite_scalar("omega_0", omega_0, low=0.0, low_open=True))
     rng = np.random.default_rng(seed)
-    omega_0 = float(np.abs(np.asarray(poles)[0].imag))
     found = {"+": [], "-": []}
-    for _ in range(int(n_starts)):
+    for _ in range(n_starts):
         r = place_knv0(A, B, poles, sweeps=sweeps, rotate=rng)
         tau, omega = delay_margin_exact(A, -B @ r.G)
         found["+" if omega > omega_0 else "-"].append((r.condition, r, tau, omega))

@@ -44,6 +44,10 @@ class Simulation:
     atol: float
 
 
+#: Largest number of delay intervals ``t_end / tau`` integrated (one DOP853 run each).
+MAX_INTERVALS = 20_000
+
+
 def default_y0(n):
     """The small displacement disturbance: 1e-3 on the displacements, 0 on the velocities."""
     y0 = np.zeros(n)
@@ -78,7 +82,9 @@ def simulate(A0, A1, tau, t_end, y0=None, dt=None, history=None, rtol=1e-10, ato
     Raises
     ------
     ValueError
-        On tau < 0, t_end <= 0, dt <= 0, y0 of the wrong length or non-finite values.
+        On tau < 0, t_end <= 0, dt not in (0, t_end], rtol or atol not in (0, 1),
+        y0 or history of the wrong length or not finite (a history function is
+        checked at every call), or work beyond :data:`MAX_INTERVALS` delay intervals.
 
     Examples
     --------
@@ -90,14 +96,26 @@ def simulate(A0, A1, tau, t_end, y0=None, dt=None, history=None, rtol=1e-10, ato
     n = A0.shape[0]
     tau = finite_scalar("tau", tau, low=0.0)
     t_end = finite_scalar("t_end", t_end, low=0.0, low_open=True)
-    dt = t_end / 4000 if dt is None else finite_scalar("dt", dt, low=0.0, low_open=True)
+    dt = t_end / 4000 if dt is None else finite_scalar("dt", dt, low=0.0, low_open=True,
+                                                        high=t_end)
+    if t_end / dt > 1e7:
+        raise ValueError(f"dt = {dt:g} s gives more than 1e7 output samples on [0, {t_end:g}] s")
+    rtol = finite_scalar("rtol", rtol, low=0.0, low_open=True, high=1.0, high_open=True)
+    atol = finite_scalar("atol", atol, low=0.0, low_open=True, high=1.0, high_open=True)
+    if tau > 0 and t_end / tau > MAX_INTERVALS:
+        raise ValueError(f"t_end / tau = {t_end / tau:.3g} delay intervals, more than {MAX_INTERVALS}: "
+                         "shorten t_end, or take tau = 0 for a delay this small")
     y0 = default_y0(n) if y0 is None else finite_array("y0", y0, ndim=1)
     if y0.shape != (n,):
         raise ValueError(f"y0 must have {n} entries (one per state), got {y0.shape[0]}")
     if history is None:
         past = lambda t: np.zeros(n)  # noqa: E731
     elif callable(history):
-        past = history
+        def past(t):
+            value = finite_array("history(t)", history(t), ndim=1)
+            if value.shape != (n,):
+                raise ValueError(f"history(t) must return {n} entries, got shape {value.shape}")
+            return value
     else:
         h = finite_array("history", history, ndim=1)
         if h.shape != (n,):
@@ -106,10 +124,23 @@ def simulate(A0, A1, tau, t_end, y0=None, dt=None, history=None, rtol=1e-10, ato
     t_out = np.arange(0.0, t_end + dt / 2, dt)
     y_out = np.empty((t_out.size, n))
 
+    # A response decaying into the subnormals makes DOP853's error norm 0/0 (harmless:
+    # the step is accepted); the result is checked for finiteness below instead.
+    with np.errstate(invalid="ignore", divide="ignore", under="ignore"):
+        y_out = _integrate(A0, A1, tau, t_end, y0, past, t_out, y_out, rtol, atol)
+    if not np.all(np.isfinite(y_out)):
+        raise ValueError("the response overflowed (it grows faster than floating point can hold): "
+                         "shorten t_end")
+    return Simulation(t_out, y_out, tau, rtol, atol)
+
+
+def _integrate(A0, A1, tau, t_end, y0, past, t_out, y_out, rtol, atol):
+    """The method of steps: one DOP853 run per delay interval, the previous run's dense
+    output giving the delayed term."""
     if tau == 0:
         sol = solve_ivp(lambda t, y: (A0 + A1) @ y, (0.0, t_end), y0, method="DOP853",
                         t_eval=t_out, rtol=rtol, atol=atol)
-        return Simulation(t_out, sol.y.T, tau, rtol, atol)
+        return sol.y.T
 
     start, y, k = 0.0, y0, 0
     previous = None  # dense output of the previous interval: the delayed term
@@ -117,19 +148,23 @@ def simulate(A0, A1, tau, t_end, y0=None, dt=None, history=None, rtol=1e-10, ato
         stop = min((k + 1) * tau, t_end)
         if previous is None:
             def rhs(t, y):
-                return A0 @ y + A1 @ np.asarray(past(t - tau), dtype=float)
+                return A0 @ y + A1 @ past(t - tau)
         else:
             def rhs(t, y, lag=previous):
                 return A0 @ y + A1 @ lag(t - tau)
         sol = solve_ivp(rhs, (start, stop), y, method="DOP853", dense_output=True,
                         rtol=rtol, atol=atol)
-        if not sol.success:  # pragma: no cover - DOP853 on a linear system
-            raise RuntimeError(f"integration failed on [{start}, {stop}]: {sol.message}")
+        if not sol.success:
+            size = np.abs(y).max()
+            why = (f"the response has decayed to {size:.1e}, where DOP853's error norm "
+                   "underflows: shorten t_end" if size < 1e-100 else sol.message)
+            raise ValueError(f"integration failed on [{start:g}, {stop:g}] s: {why}")
         previous = sol.sol
         inside = (t_out >= start) & (t_out <= stop)
-        y_out[inside] = sol.sol(t_out[inside]).T
+        if inside.any():  # a delay shorter than the output step has intervals without samples
+            y_out[inside] = sol.sol(t_out[inside]).T
         start, y, k = stop, sol.y[:, -1], k + 1
-    return Simulation(t_out, y_out, tau, rtol, atol)
+    return y_out
 
 
 @dataclasses.dataclass(frozen=True)
@@ -179,9 +214,15 @@ def measure_oscillation(t, x, t_start=0.0):
     x = finite_array("x", x, ndim=1)
     if t.shape != x.shape:
         raise ValueError("t and x must have the same length")
+    t_start = finite_scalar("t_start", t_start)
     keep = t >= t_start
+    if keep.sum() < 5:
+        end = f" (the signal ends at {t[-1]:g} s)" if t.size else ""
+        raise ValueError(f"fewer than 5 samples after t_start = {t_start:g} s{end}")
     t, x = t[keep], x[keep]
     h = t[1] - t[0]
+    if not h > 0 or not np.allclose(np.diff(t), h, rtol=1e-6, atol=0):
+        raise ValueError("t must be increasing and uniformly sampled")
     i = np.nonzero(((x[1:-1] > x[:-2]) & (x[1:-1] >= x[2:])) | ((x[1:-1] < x[:-2]) & (x[1:-1] <= x[2:])))[0] + 1
     if i.size < 4:
         raise ValueError(f"fewer than 4 extrema after t = {t_start:g} s: lengthen the response")

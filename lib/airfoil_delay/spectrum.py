@@ -6,11 +6,11 @@ generator of the delay equation (Breda, Maset and Vermiglio, SIAM J. Sci. Comput
 27 (2005) 482-495), then polished by Newton's method on Eq. (24) itself, so that
 the values returned are exact roots to machine precision.
 """
-import math  # noqa: F401 - used by the doctest of dde_roots
+import math
 
 import numpy as np
 
-from ._validation import finite_scalar
+from ._validation import finite_array, finite_scalar, integer
 from .delay import delay_system
 from .tracking import match_to
 
@@ -19,6 +19,7 @@ __all__ = ["cheb", "dde_roots", "newton_root", "track_dde_roots"]
 
 def cheb(N):
     """Chebyshev points ``x_j = cos(j pi / N)`` and differentiation matrix (Trefethen 2000)."""
+    N = integer("N", N, low=0, high=2000)
     if N == 0:
         return np.array([1.0]), np.zeros((1, 1))
     x = np.cos(np.pi * np.arange(N + 1) / N)
@@ -33,8 +34,16 @@ def cheb(N):
 
 def newton_root(A0, A1, tau, s, max_iter=30):
     """Polish a characteristic root ``s`` of Eq. (24) by Newton's method on the determinant."""
-    n = A0.shape[0]
+    A0, A1 = delay_system(A0, A1, require_stable=False)
+    tau = finite_scalar("tau", tau, low=0.0)
     s = complex(s)
+    if not (math.isfinite(s.real) and math.isfinite(s.imag)):
+        raise ValueError(f"s (the root to polish) must be finite, got {s!r}")
+    return _newton_root(A0, A1, tau, s, integer("max_iter", max_iter, low=1, high=1000))
+
+
+def _newton_root(A0, A1, tau, s, max_iter=30):
+    n = A0.shape[0]
     for _ in range(max_iter):
         e = np.exp(-s * tau)
         M = s * np.eye(n) - A0 - A1 * e
@@ -63,9 +72,9 @@ def dde_roots(A0, A1, tau, n_roots=None, N=24, polish=True):
     tau : float
         Delay, s (>= 0).
     n_roots : int, optional
-        How many roots to return (default ``n``, the primary count).
+        How many roots to return, in [1, n (N + 1)] (default ``n``, the primary count).
     N : int, optional
-        Collocation degree; the rightmost roots converge spectrally in N.
+        Collocation degree, in [8, 400]; the rightmost roots converge spectrally in N.
     polish : bool, optional
         Newton-polish each returned root on Eq. (24).
 
@@ -83,7 +92,8 @@ def dde_roots(A0, A1, tau, n_roots=None, N=24, polish=True):
     A0, A1 = delay_system(A0, A1, require_stable=False)
     tau = finite_scalar("tau", tau, low=0.0)
     n = A0.shape[0]
-    n_roots = n if n_roots is None else int(n_roots)
+    N = integer("N", N, low=8, high=400)
+    n_roots = n if n_roots is None else integer("n_roots", n_roots, low=1, high=n * (N + 1))
     if tau == 0:
         roots = np.linalg.eigvals(A0 + A1)
     else:
@@ -96,7 +106,7 @@ def dde_roots(A0, A1, tau, n_roots=None, N=24, polish=True):
         roots = np.linalg.eigvals(G)
     roots = roots[np.argsort(-roots.real)][:n_roots]
     if polish and tau > 0:
-        roots = np.array([newton_root(A0, A1, tau, s) for s in roots])
+        roots = np.array([_newton_root(A0, A1, tau, s) for s in roots])
         roots = roots[np.argsort(-roots.real)]
     return roots
 
@@ -110,8 +120,8 @@ def track_dde_roots(A0, A1, taus, N=24):
         Column k starts at the k-th pole of ``A0 + A1`` at ``taus[0] = 0``.
     """
     A0, A1 = delay_system(A0, A1)
-    taus = np.asarray(taus, dtype=float)
-    if taus.ndim != 1 or taus[0] != 0 or np.any(np.diff(taus) <= 0):
+    taus = finite_array("taus", taus)
+    if taus.ndim != 1 or taus.size < 2 or taus[0] != 0 or np.any(np.diff(taus) <= 0):
         raise ValueError("taus must be increasing delays starting at 0")
     n = A0.shape[0]
     out = np.empty((taus.size, n), dtype=complex)
@@ -119,6 +129,6 @@ def track_dde_roots(A0, A1, taus, N=24):
     for k in range(1, taus.size):
         guess = 2 * out[k - 1] - out[k - 2] if k >= 2 else out[k - 1]
         cand = dde_roots(A0, A1, taus[k], n_roots=3 * n, N=N, polish=False)
-        out[k] = [newton_root(A0, A1, taus[k], s) for s in match_to(guess, cand)]
+        out[k] = [_newton_root(A0, A1, taus[k], s) for s in match_to(guess, cand)]
     return out
 

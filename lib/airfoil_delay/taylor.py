@@ -24,7 +24,7 @@ import math
 import numpy as np
 from scipy.optimize import brentq
 
-from ._validation import finite_array, finite_scalar
+from ._validation import finite_array, finite_scalar, integer, square_matrix
 from .delay import delay_system
 from .tracking import match_to
 
@@ -164,20 +164,22 @@ def taylor_critical_delay(A0, A1, order, tau_max, steps=400):
     A0, A1 = delay_system(A0, A1)
     p = _order(order)
     tau_max = finite_scalar("tau_max", tau_max, low=0.0, low_open=True)
-    taus = np.linspace(0.0, tau_max, int(steps) + 1)
+    taus = np.linspace(0.0, tau_max, integer("steps", steps, low=2, high=10**6) + 1)
     path = track_primary(A0, A1, taus, p)
-    unstable = np.nonzero(np.any((path.real > 0) & (path.imag >= 0), axis=1))[0]
-    if unstable.size == 0:
-        return math.inf, complex(math.nan, math.nan)
-    k = unstable[0]
-    j = int(np.argmax(np.where(path[k].imag >= 0, path[k].real, -np.inf)))
-    start = path[k - 1, j]
+    # A primary eigenvalue crossing Re = 0 between two delays; one that jumps through
+    # infinity instead (D_1 = I + tau A1 singular, low orders) is no crossing.
+    for k in np.nonzero(np.any((path.real > 0) & (path.imag >= 0), axis=1))[0]:
+        for j in np.nonzero((path[k].real > 0) & (path[k].imag >= 0) & (path[k - 1].real <= 0))[0]:
+            start = path[k - 1, j]
 
-    def branch(t):
-        return match_to(np.array([start]), _taylor_eigenvalues(A0, A1, t, p))[0]
+            def branch(t, start=start):
+                return match_to(np.array([start]), _taylor_eigenvalues(A0, A1, t, p))[0]
 
-    tau = brentq(lambda t: branch(t).real, taus[k - 1], taus[k], xtol=1e-15)
-    return float(tau), complex(branch(tau))
+            if np.sign(branch(taus[k - 1]).real) == np.sign(branch(taus[k]).real):
+                continue
+            tau = brentq(lambda t: branch(t).real, taus[k - 1], taus[k], xtol=1e-15)
+            return float(tau), complex(branch(tau))
+    return math.inf, complex(math.nan, math.nan)
 
 
 def paper_pencil(M, C, K, b, f, g, tau, order):
@@ -203,8 +205,16 @@ def paper_pencil(M, C, K, b, f, g, tau, order):
     """
     p = _order(order)
     tau = finite_scalar("tau", tau, low=0.0)
-    M, C, K, b, f, g = (np.asarray(x, dtype=float) for x in (M, C, K, b, f, g))
+    M = square_matrix("M", M)
     q = M.shape[0]
+    C, K = square_matrix("C", C, q), square_matrix("K", K, q)
+    b = finite_array("b", b, ndim=2)
+    if b.shape[0] != q:
+        raise ValueError(f"b must have {q} rows, got shape {b.shape}")
+    f = finite_array("f", f, ndim=2)
+    g = finite_array("g", g, ndim=2)
+    if f.shape != (q, b.shape[1]) or g.shape != (q, b.shape[1]):
+        raise ValueError(f"f and g must be {q} x {b.shape[1]}, got {f.shape} and {g.shape}")
     bf, bg = b @ f.T, b @ g.T
     Ck = [K + bg, C + bf - tau * bg]
     for k in range(2, p + 1):

@@ -25,8 +25,11 @@ def match_to(reference, candidates):
         The matched candidates, as a one-to-one assignment minimising the total
         distance.
     """
-    reference = np.asarray(reference)
-    candidates = np.asarray(candidates)
+    reference = np.atleast_1d(np.asarray(reference))
+    candidates = np.atleast_1d(np.asarray(candidates))
+    if reference.ndim != 1 or candidates.ndim != 1 or candidates.size < reference.size:
+        raise ValueError(f"match_to needs 1-D arrays with at least as many candidates as references, "
+                         f"got shapes {reference.shape} and {candidates.shape}")
     cost = np.abs(reference[:, None] - candidates[None, :])
     rows, cols = linear_sum_assignment(cost)
     out = np.empty(reference.shape, dtype=complex)
