@@ -186,11 +186,15 @@ def test_paper_reading_gives_table_3_and_the_order_of_table_6():
 
 
 def test_report_counts_every_published_table():
+    """Built from data/computed/: fails when a saved result is missing (after make clean,
+    or an interrupted make figures), never passes on absent files."""
     from airfoil_delay.regression import report
     text = report()
     for t in table_ids():
         assert f"| {load_table(t)['title']} |" in text
     assert "## Disagreements" in text and "failing |" in text
+    total = next(line for line in text.splitlines() if line.startswith("| **all**"))
+    assert total.endswith("| **0** |"), f"failing numbers in the saved results: {total}"
 
 
 def test_a_printed_gain_is_checked_against_its_own_family():

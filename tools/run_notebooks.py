@@ -7,14 +7,23 @@
 compares against untouched. ``--in-place`` is the deliberate refresh of those
 stored outputs; it strips papermill's timing metadata so that a refresh changes
 only what the notebooks print.
+
+Each notebook is executed into a temporary file and renamed into place only when
+it ran to the end, so an interrupted or failed run never leaves a notebook without
+its outputs. While the run lasts, ``data/computed/.incomplete`` says so (the
+figures and data written so far are a partial set); Ctrl-C stops the run with
+status 130.
 """
 import argparse
+import os
 import sys
 import time
 from pathlib import Path
 
 import nbformat
 import papermill as pm
+
+from airfoil_delay.paths import computed_dir
 
 KERNEL = "airfoil-delay"
 
@@ -38,22 +47,36 @@ def main(argv=None):
     args = parser.parse_args(argv)
     if args.out:
         args.out.mkdir(parents=True, exist_ok=True)
+    marker = computed_dir() / ".incomplete"
+    marker.write_text("a run of tools/run_notebooks.py has not finished: the outputs are a "
+                      "partial set\n", encoding="utf-8")
     total = len(args.notebooks)
     for i, nb in enumerate(args.notebooks, 1):
         target = nb if args.in_place else args.out / nb.name
+        tmp = target.with_name(f".{target.name}.running.ipynb")
         start = time.perf_counter()
         print(f"[{i}/{total}] {nb} ...", end=" ", flush=True)
         try:
-            pm.execute_notebook(str(nb), str(target), kernel_name=KERNEL, cwd=str(nb.parent),
+            pm.execute_notebook(str(nb), str(tmp), kernel_name=KERNEL, cwd=str(nb.parent),
                                 progress_bar=False, log_output=False)
+        except KeyboardInterrupt:
+            tmp.unlink(missing_ok=True)
+            print(f"interrupted: {nb} and the notebooks after it did not run", file=sys.stderr)
+            return 130
         except pm.PapermillExecutionError as err:
+            tmp.unlink(missing_ok=True)
+            if err.ename == "KeyboardInterrupt":
+                print(f"interrupted: {nb} and the notebooks after it did not run", file=sys.stderr)
+                return 130
             print("FAILED")
-            print(f"\n{nb} failed in cell [{err.exec_count}] (executed copy: {target}):\n"
-                  f"{err.ename}: {err.evalue}", file=sys.stderr)
+            print(f"\n{nb} failed in cell [{err.exec_count}]:\n{err.ename}: {err.evalue}",
+                  file=sys.stderr)
             return 1
         if args.in_place:
-            strip_run_metadata(target)
+            strip_run_metadata(tmp)
+        os.replace(tmp, target)
         print(f"ok ({time.perf_counter() - start:.1f} s)")
+    marker.unlink(missing_ok=True)
     return 0
 
 

@@ -4,6 +4,9 @@ Figures are built on :class:`matplotlib.figure.Figure` with the Agg canvas, neve
 through pyplot, so they need no display and leave no global state. PNGs are
 written without a software/date stamp, so that rerunning gives identical files.
 """
+import hashlib
+import os
+
 import matplotlib
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
@@ -11,7 +14,8 @@ import numpy as np
 
 from .paths import absolute, output_dir, relative
 
-__all__ = ["style", "new_figure", "save", "absolute", "STABLE", "UNSTABLE", "PUBLISHED", "fig2"]
+__all__ = ["style", "new_figure", "save", "SavedFigure", "fingerprint", "absolute", "STABLE",
+           "UNSTABLE", "PUBLISHED", "fig2"]
 
 STABLE, UNSTABLE, PUBLISHED = "tab:green", "tab:red", "black"
 
@@ -32,18 +36,61 @@ def new_figure(ncols=1, nrows=1, width=7.0, height=3.0):
     return fig, fig.subplots(nrows, ncols, squeeze=False)
 
 
+class SavedFigure(str):
+    """The path a figure was written to (relative to the project root), with the
+    fingerprint of what it plots (:func:`fingerprint`)."""
+
+    def __new__(cls, path, fingerprint):
+        self = super().__new__(cls, path)
+        self.fingerprint = fingerprint
+        return self
+
+
+def fingerprint(fig, digits=4):
+    """A short hash of the data a figure draws, rounded to ``digits`` significant digits.
+
+    Every line, marker, collection, image and text of every axes enters, in drawing
+    order; the style does not. Notebooks print it beside the path, so that nbval fails
+    when what a figure shows changes, although it never compares images.
+    """
+    h = hashlib.sha256()
+
+    def feed(values):
+        a = np.asarray(values, dtype=float).ravel()
+        h.update(",".join(f"{x:.{digits}g}" for x in a).encode())
+        h.update(b";")
+
+    for ax in fig.axes:
+        for line in ax.get_lines():
+            feed(line.get_xydata())
+        for col in ax.collections:
+            feed(col.get_offsets())
+            if col.get_array() is not None:
+                feed(col.get_array())
+        for image in ax.get_images():
+            feed(image.get_array())
+        for text in [ax.title, ax.xaxis.label, ax.yaxis.label, *ax.texts]:
+            h.update(text.get_text().encode())
+    return h.hexdigest()[:12]
+
+
 def save(fig, name, paper_setting=True, setting=None):
     """Save ``fig`` as ``<name>.png`` in figures/ (or build/custom/ for other settings).
 
+    The file is written to a temporary name and renamed, so that an interrupted run
+    leaves the previous figure or the new one, never half of one.
+
     Returns
     -------
-    str
-        The path written, relative to the project root.
+    SavedFigure
+        The path written, relative to the project root (a str), with ``.fingerprint``.
     """
     path = output_dir("figures", paper_setting, {"figure": name, **(setting or {})}) / f"{name}.png"
+    tmp = path.with_name(f".{name}.tmp.png")
     with matplotlib.rc_context(_STYLE):
-        fig.savefig(path, metadata={"Software": None})
-    return relative(path)
+        fig.savefig(tmp, metadata={"Software": None})
+    os.replace(tmp, path)
+    return SavedFigure(relative(path), fingerprint(fig))
 
 
 def _stability_dots(ax, V, values, real_parts, label=None):

@@ -301,6 +301,9 @@ def report():
 
     Built from what the notebooks saved in ``data/computed`` (run ``make figures``).
     """
+    if (computed_dir() / ".incomplete").exists():
+        raise ValueError("data/computed/ is a partial set: the last run of the notebooks did not "
+                         "finish (rerun make figures)")
     errata = load_errata()
     all_checks = _saved_checks(errata)
     head = ["printed precision", "tolerance", "sign", "erratum", "input"]

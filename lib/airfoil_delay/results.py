@@ -56,7 +56,7 @@ def _lqr_row(V, weighting, params, reference):
         up = lambda z: z[z.imag > 0]  # noqa: E731 - the labels come from the library
         lam_u = match_to(lam_u, up(ref.eigenvalues_quartic(V, params)))
         lam_c = match_to(lam_c, up(ref.closed_loop_quartic(V, f, g, params)))
-    return {"V": V, "lambda12_uncontrolled": _pair(lam_u[0]), "lambda34_uncontrolled": _pair(lam_u[1]),
+    return {"V": float(V), "lambda12_uncontrolled": _pair(lam_u[0]), "lambda34_uncontrolled": _pair(lam_u[1]),
             "lambda12_controlled": _pair(lam_c[0]), "lambda34_controlled": _pair(lam_c[1]),
             "f": f.tolist(), "g": g.tolist()}
 
@@ -136,7 +136,7 @@ def table6(speeds=PAPER_SPEEDS, weighting=1, airfoil=None, eps=1e-2,
     rows = []
     for V in progress(list(speeds), "Table 6"):
         row = _hybrid_row(float(V), weighting, p, None, eps, d_omega, reading, reference)
-        rows.append({"V": V, **row})
+        rows.append({"V": float(V), **row})
     return rows
 
 
@@ -243,7 +243,7 @@ def _placement_rows(speeds, gamma, params, n_starts, seed, spread=False):
         ranges = _family_spread(float(V), gamma, params, N_MEMBERS, seed) if spread else {}
         for sign, P in (("-", F.minus), ("+", F.plus)):
             f, g = split_gain(P.G)
-            rows.append({"case": f"{int(V)}{sign}", "V": V, "f": f.tolist(), "g": g.tolist(),
+            rows.append({"case": f"{int(V)}{sign}", "V": float(V), "f": f.tolist(), "g": g.tolist(),
                          **({"family": ranges.get(sign)} if spread else {})})
     return rows
 
@@ -489,6 +489,7 @@ class Result:
     rows: list
     setting: dict
     paper_setting: bool
+    defaults: dict = None
 
     def meta(self):
         return load_table(self.table)
@@ -561,7 +562,10 @@ class Result:
         """Write ``<id>.json`` in data/computed (paper setting) or build/custom/; return its path."""
         folder = output_dir("computed", self.paper_setting, {"id": self.id, **self.setting})
         path = folder / f"{self.id}.json"
-        body = {"id": self.id, "table": self.table, "setting": _round_sig(self.setting),
+        # The paper's setting is saved in one form (30 and 30.0, {} and {"m": 2.049} alike),
+        # so that every run of it writes the same bytes.
+        setting = self.defaults if self.paper_setting and self.defaults is not None else self.setting
+        body = {"id": self.id, "table": self.table, "setting": _round_sig(setting),
                 "paper_setting": self.paper_setting, "rows": _round_sig(self.rows)}
         write_atomic(path, json.dumps(body, indent=1) + "\n")
         return relative(path)
@@ -611,7 +615,8 @@ def reproduce(result_id, reference=False, **setting):
             full[k] = list(v)
     paper = all(_same(full[k], defaults[k]) for k in defaults)
     rows = func(reference=reference, **full)
-    return Result(result_id, table, rows, full, paper)
+    canonical = {k: list(v) if isinstance(v, (range, tuple)) else v for k, v in defaults.items()}
+    return Result(result_id, table, rows, full, paper, canonical)
 
 
 def _same(a, b):
