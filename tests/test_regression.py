@@ -216,3 +216,10 @@ def test_families_by_correlation_are_families_by_delta_omega():
     gains, family = family_members(30.0, n=60, seed=3)
     by_sign = [1 if delay_margin_exact(A, -B @ G)[1] > omega_0 else -1 for G in gains]
     assert set(family) == {1, -1} and list(family) == by_sign
+
+
+def test_a_dropped_row_fails_the_regression():
+    rows = [r for r in reproduce("table6").rows if r["V"] != 40]
+    checks = compare_rows("table6", rows)
+    missing = [c for c in checks if c.key.startswith("V=40 |")]
+    assert missing and all(c.status == "pending" and c.status in FAILING for c in missing)

@@ -1,0 +1,30 @@
+"""Figures: a fingerprint of what they plot, so that a changed figure fails nbval."""
+import numpy as np
+
+from airfoil_delay import figures
+
+
+def _figure(y):
+    with figures.style():
+        fig, ((ax,),) = figures.new_figure()
+        ax.plot([0.0, 1.0, 2.0], y, "o-")
+        ax.set_xlabel("x (s)")
+    return fig
+
+
+def test_the_fingerprint_follows_the_data_not_the_run():
+    a, b = _figure([1.0, 2.0, 3.0]), _figure([1.0, 2.0, 3.0])
+    assert figures.fingerprint(a) == figures.fingerprint(b)
+    assert figures.fingerprint(a) != figures.fingerprint(_figure([1.0, 2.0, 3.01]))
+    # rounding to 4 significant digits absorbs last-bit differences between platforms
+    assert figures.fingerprint(a) == figures.fingerprint(_figure([1.0, 2.0, 3.0 + 1e-12]))
+
+
+def test_save_is_atomic_and_returns_the_fingerprint(tmp_path, monkeypatch):
+    monkeypatch.setattr(figures, "output_dir", lambda *a, **k: tmp_path)
+    monkeypatch.setattr(figures, "relative", lambda p: p.name)
+    fig = _figure(np.arange(3.0))
+    path = figures.save(fig, "demo")
+    assert path == "demo.png" and path.fingerprint == figures.fingerprint(fig)
+    assert (tmp_path / "demo.png").read_bytes()[:4] == b"\x89PNG"
+    assert not list(tmp_path.glob(".*tmp*"))
