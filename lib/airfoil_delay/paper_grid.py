@@ -121,10 +121,10 @@ def implied_steps(table):
             continue
         c = min(cands, key=lambda c: abs(c.criterion - pub["criterion"]))
 
-        def re(w, c=c):
+        def re(w, c=c, A0=A0, A1=A1):
             return along_frontier(A0, A1, c, w)[1].real
 
-        def tau(w, c=c):
+        def tau(w, c=c, A0=A0, A1=A1):
             return along_frontier(A0, A1, c, np.atleast_1d(w))[0]
 
         wm = _solve(re, pub["re_minus"], c.omega_frontier)
@@ -185,7 +185,7 @@ def candidate_grid_fit(tables=tuple(PAPER_D_OMEGA), steps=CANDIDATE_STEPS):
         cells = []
         for t in tables:
             ok = 0
-            for label, A0, A1, order, pub in systems[t]:
+            for label, A0, A1, _, pub in systems[t]:
                 p = preds[t, label]
                 if p.candidate is None:
                     continue
@@ -203,7 +203,7 @@ def _crossings(table):
     """Every sign change (all orders 3-6) of every row's system, with its grid ranges."""
     h = PAPER_D_OMEGA[table]
     out = []
-    for label, A0, A1, order, pub in printed_systems(table):
+    for label, A0, A1, order, _ in printed_systems(table):
         for p in (3, 4, 5, 6):
             pred = (_predictions(table)[label] if p == order else
                     critical_delay_hybrid(A0, A1, order=p, d_omega=h))
@@ -280,7 +280,7 @@ def misfits(table):
     """Labels of the rows whose printed (re_minus, re_plus) pair or criterion no grid of the
     table's step reproduces at the row's own prediction."""
     out = []
-    for label, A0, A1, order, pub in printed_systems(table):
+    for label, A0, A1, _, pub in printed_systems(table):
         p = _predictions(table)[label]
         if p.candidate is None:
             out.append(label)
