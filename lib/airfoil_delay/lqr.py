@@ -16,7 +16,7 @@ from .model import state_space
 from .tracking import track_eigenvalues
 
 __all__ = ["bryson", "LQRWeighting", "LQR_CASES", "lqr_gain", "split_gain", "join_gain",
-           "closed_loop_poles", "associate_poles", "LQRDesign", "design_lqr"]
+           "closed_loop_poles", "associate_poles", "LQRDesign", "design_lqr", "uncontrollable_mode"]
 
 
 def bryson(maxima):
@@ -96,12 +96,13 @@ def _weighting(weighting):
                      f"{sorted(LQR_CASES)}, got {weighting!r}")
 
 
-def _stabilisable(A, B):
-    """PBH test on the closed right half-plane: rank [lambda I - A, B] = n.
+def uncontrollable_mode(A, B, unstable_only=False):
+    """A mode of ``A`` that ``B`` cannot move (PBH: rank [lambda I - A, B] < n), or None.
 
     The test runs on the balanced system, each block scaled to unit norm, so that
     its tolerance does not depend on the units of the state or of time (at high
-    speed the entries of A span twelve orders of magnitude).
+    speed the entries of A span twelve orders of magnitude). ``unstable_only``
+    tests the closed right half-plane only (stabilisability).
     """
     n = A.shape[0]
     _, (d, _) = scipy.linalg.matrix_balance(np.abs(A) + np.abs(B) @ np.ones((B.shape[1], n)),
@@ -109,13 +110,13 @@ def _stabilisable(A, B):
     A, B = A * (d[None, :] / d[:, None]), B / d[:, None]
     nB = max(np.linalg.norm(B, 2), np.finfo(float).tiny)  # B = 0 leaves [M, 0]: rank-deficient
     for lam in np.linalg.eigvals(A):
-        if lam.real >= 0:
+        if lam.real >= 0 or not unstable_only:
             M = lam * np.eye(n) - A
             s = np.linalg.svd(np.hstack([M / max(np.linalg.norm(M, 2), np.finfo(float).tiny), B / nB]),
                               compute_uv=False)
             if s[-1] <= 1e-10 * s[0]:
-                return False, lam
-    return True, None
+                return lam
+    return None
 
 
 def lqr_gain(A, B, Q, R):
@@ -158,8 +159,8 @@ def lqr_gain(A, B, Q, R):
         raise ValueError("Q must be symmetric positive semi-definite")
     if not np.allclose(R, R.T) or np.linalg.eigvalsh((R + R.T) / 2)[0] <= 0:
         raise ValueError("R must be symmetric positive definite")
-    ok, lam = _stabilisable(A, B)
-    if not ok:
+    lam = uncontrollable_mode(A, B, unstable_only=True)
+    if lam is not None:
         raise ValueError(f"(A, B) is not stabilisable: the mode {lam:.4g} cannot be moved by B")
     try:
         G, _, poles = control.lqr(A, B, Q, R)

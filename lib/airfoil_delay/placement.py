@@ -29,6 +29,7 @@ import math
 import numpy as np
 
 from ._validation import finite_array, finite_scalar, integer, matrix, square_matrix
+from .lqr import uncontrollable_mode
 from .tracking import match_to
 
 __all__ = ["Placement", "Families", "placement_families", "robust_place", "place_knv0",
@@ -145,10 +146,9 @@ def place_knv0(A, B, poles, sweeps=5, rotate=None):
         raise ValueError(f"B must have full column rank (m <= n = {n} independent inputs), "
                          f"got shape {B.shape} of rank {m}")
     p = _check_poles(poles, n, m)
-    for lam in np.linalg.eigvals(A):  # PBH: every mode must be reachable
-        sv = np.linalg.svd(np.hstack([lam * np.eye(n) - A, B]), compute_uv=False)
-        if sv[-1] <= 1e-10 * sv[0]:
-            raise ValueError(f"(A, B) is not controllable: the mode {lam:.6g} cannot be moved")
+    lam = uncontrollable_mode(A, B)  # PBH: every mode must be reachable
+    if lam is not None:
+        raise ValueError(f"(A, B) is not controllable: the mode {lam:.6g} cannot be moved")
     U0, U1 = U[:, :m], U[:, m:]
     scale = max(1.0, np.abs(p).max())
     real = np.sort(p[np.abs(p.imag) <= 1e-12 * scale].real).astype(complex)

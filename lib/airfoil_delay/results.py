@@ -10,11 +10,12 @@ the published numbers (only in the paper's setting) and saves it.
 """
 import dataclasses
 import functools
+import inspect
 import json
 import math
-import sys
 
 import numpy as np
+from scipy.optimize import brentq
 
 from . import reference as ref
 from .delay import delay_margin_exact
@@ -24,12 +25,28 @@ from .model import eigenvalues, flutter_speed, frequency_crossing, state_space
 from .paper_grid import PAPER_D_OMEGA, STEP_SPREAD
 from .parameters import AirfoilParameters
 from .paths import output_dir, relative, write_atomic
+from .placement import (
+    correlation_matrix,
+    family_agreement,
+    paper_poles,
+    place_knv0,
+    placement_families,
+)
 from .published import load_table
 from .regression import compare_rows, format_checks
+from .studies import (
+    fig5_data,
+    lqr_delay_system,
+    perturbation_data,
+    placement_delay_system,
+    progress,
+    response_data,
+)
+from .tables import render, render_versus
 from .tracking import match_to
 
 __all__ = ["Result", "reproduce", "RESULTS", "ISSUE_OF", "placement_gains", "family_members",
-           "own_placement_rows"]
+           "own_placement_rows", "Fig12Data", "fig12_data"]
 
 PAPER_SPEEDS = tuple(range(25, 61))
 
@@ -152,7 +169,6 @@ def table6_quotes(speeds=PAPER_SPEEDS, weighting=1, airfoil=None, eps=1e-2,
 
 def fig4(V=30.0, weighting=1, airfoil=None, chi=0.01, t_end=2.0, order=6, reference=False):
     """The frequency Sec. 4.1 measures on Fig. 4 (LQR, response at tau_c (1 + chi))."""
-    from .studies import lqr_delay_system, response_data
     A0, A1 = lqr_delay_system(V, weighting, _airfoil(airfoil))
     data = response_data(A0, A1, chi=chi, t_end=t_end, order=order)
     value = data.root_above.imag if reference else data.measured_above.omega
@@ -165,7 +181,6 @@ def fig11(V=30.0, airfoil=None, chi=0.01, t_end=2.0, order=6, reference=False):
     Table 8's gains are the paper's *input data* here (its own pole placement is
     not reproduced yet, issue 5); what is computed is the response to them.
     """
-    from .studies import placement_delay_system, response_data
     rows = []
     for r in load_table("table8")["rows"]:
         A0, A1 = placement_delay_system(V, r["f"], r["g"], _airfoil(airfoil))
@@ -182,7 +197,6 @@ N_STARTS, SEED = 40, 0
 
 @functools.lru_cache(maxsize=64)
 def _families(V, gamma, params, n_starts, seed):
-    from .placement import paper_poles, placement_families
     A, B = state_space(V, params)
     return placement_families(A, B, paper_poles(A, gamma), n_starts=n_starts, seed=seed)
 
@@ -205,7 +219,6 @@ def family_members(V, gamma=-1.0, params=None, n=N_MEMBERS, seed=SEED):
     gains : (n, 2, 4) ndarray
     family : (n,) ndarray of +1 / -1
     """
-    from .placement import correlation_matrix, paper_poles, place_knv0
     p = _airfoil(params)
     A, B = state_space(V, p)
     poles = paper_poles(A, gamma)
@@ -337,7 +350,6 @@ def fig7(V=30.0, gamma=-1.0, airfoil=None, n=100, eps_max=1e-8, seed=0, referenc
     its sign that of the median Delta omega_c. The signs of 30+ and 30- are those of
     the exact margins of the gains printed in Table 8 (input data).
     """
-    from .studies import perturbation_data
     p = _airfoil(airfoil)
     d = perturbation_data(V, gamma, n, eps_max, seed=seed, params=p)
     g = d.groups("rotated")
@@ -358,7 +370,6 @@ def fig7(V=30.0, gamma=-1.0, airfoil=None, n=100, eps_max=1e-8, seed=0, referenc
 
 def fig9(V=30.0, gamma=-1.0, airfoil=None, order=6, reference=False):
     """The delay at which modes I and II of case 30- cross in frequency (Sec. 4.3, Fig. 9)."""
-    from .studies import fig5_data
     p = _airfoil(airfoil)
     F = _families(float(V), gamma, p, N_STARTS, SEED)
     A, B = state_space(V, p)
@@ -388,8 +399,6 @@ def fig2(airfoil=None, reference=False):
 
 
 def _reference_flutter(p, guess):
-    from scipy.optimize import brentq
-
     def abscissa(v):
         r = ref.eigenvalues_quartic(v, p)
         return r[r.imag > 0].real.max()
@@ -401,8 +410,6 @@ def _reference_flutter(p, guess):
 
 
 def _reference_crossing(p, guess):
-    from scipy.optimize import brentq
-
     def gap(v):  # above V_f the unstable mode I is the one of larger real part
         r = ref.eigenvalues_quartic(v, p)
         r = r[r.imag > 0]
@@ -442,17 +449,6 @@ SAME_QUANTITY_REFERENCE = ("table1", "fig2", "table2", "table4", "table5", "tabl
 
 #: Results not reproduced yet, and the issue that will.
 ISSUE_OF = {}
-
-
-def progress(items, label, min_items=100):
-    """Iterate over ``items``; loops of ``min_items`` or more print ``label: k/N`` on
-    stderr at every tenth (deterministic text, so stored notebook outputs stay stable)."""
-    n = len(items)
-    marks = {max(1, round(n * i / 10)) for i in range(1, 11)} if n >= min_items else set()
-    for k, item in enumerate(items, 1):
-        yield item
-        if k in marks:
-            print(f"{label}: {k}/{n}", file=sys.stderr, flush=True)
 
 
 def _round_sig(x, sig=10):
@@ -516,7 +512,6 @@ class Result:
     def render(self, compare=None, columns=None):
         """The rows in the paper's layout and precision; published rows beside them
         in the paper's setting (see :func:`airfoil_delay.tables.render`)."""
-        from .tables import render
         compare = self.paper_setting if compare is None else compare
         rows = self.rows
         if self.table == "text":  # quoted numbers: one line each
@@ -528,7 +523,6 @@ class Result:
     def versus_exact(self, columns=("tau_c", "omega_c")):
         """The rows beside the independent reference (for Tables 3 and 6, the exact
         delay margin), with the difference per row."""
-        from .tables import render_versus
         ref = reproduce(self.id, reference=True, **self.setting)
         return render_versus(self.table, self.rows, ref.rows, columns,
                              names=("hybrid", "exact") if self.id not in SAME_QUANTITY_REFERENCE
@@ -538,7 +532,6 @@ class Result:
         """For Tables 8 and 10: per case, r_ab (Eq. 28) between the printed and the computed
         gain and the exact critical delay of each, as text (the gains themselves differ:
         the placement is not unique)."""
-        from .placement import family_agreement
         if self.table not in ("table8", "table10") or not self.paper_setting:
             raise ValueError("gain_agreement compares Tables 8 and 10 in the paper's setting")
         own = {r["case"]: join_gain(r["f"], r["g"]) for r in self.rows}
@@ -572,7 +565,6 @@ class Result:
 
 
 def _defaults(func):
-    import inspect
     return {k: v.default for k, v in inspect.signature(func).parameters.items()
             if k != "reference"}
 
@@ -626,3 +618,31 @@ def _same(a, b):
             return _airfoil(x)
         return list(x) if isinstance(x, (range, tuple, list)) else x
     return norm(a) == norm(b)
+
+
+@dataclasses.dataclass(frozen=True)
+class Fig12Data:
+    """Fig. 12: (tau_c, omega_c) of both placement families over V, and their correlation.
+
+    ``families[sign]`` is ``(tau_c, omega_c)`` arrays over ``speeds`` (order-5 hybrid
+    prediction); ``R`` the correlation r_ab (Eq. 28) of all gains, V- first then V+,
+    with ``labels`` naming them.
+    """
+
+    speeds: list
+    families: dict
+    R: np.ndarray
+    labels: list
+
+
+def fig12_data(speeds=tuple(range(25, 36)), gamma=-1.0, params=None, order=5):
+    """Data of Fig. 12 for this companion's own placements."""
+    rows = table11(speeds, order=order, gains="own", gamma=gamma, airfoil=params)
+    gains = own_placement_rows(speeds, gamma, params)
+    families = {s: (np.array([r["tau_c"] for r in rows if r["case"].endswith(s)]),
+                    np.array([r["omega_c"] for r in rows if r["case"].endswith(s)]))
+                for s in "+-"}
+    ordered = ([r for r in gains if r["case"].endswith("-")]
+               + [r for r in gains if r["case"].endswith("+")])
+    R = correlation_matrix([join_gain(r["f"], r["g"]) for r in ordered])
+    return Fig12Data(list(speeds), families, R, [r["case"] for r in ordered])

@@ -5,19 +5,34 @@ plot; :mod:`airfoil_delay.figures` draws the result.
 """
 import dataclasses
 import math
+import sys
 
 import numpy as np
 
 from .delay import delay_margin_exact, frontier
 from .hybrid import critical_delay_hybrid
-from .lqr import design_lqr
-from .spectrum import track_dde_roots
+from .lqr import design_lqr, join_gain
+from .model import state_space
+from .placement import paper_poles, perturbed_poles, place_knv0
+from .simulation import measure_oscillation, simulate
+from .spectrum import dde_roots, track_dde_roots
 from .taylor import taylor_eigenvalues, track_primary
 
 __all__ = ["lqr_delay_system", "placement_delay_system", "Fig3Data", "fig3_data", "Fig5Data",
            "fig5_data", "Fig6Data", "fig6_data", "ResponseData", "response_data",
            "PerturbationData", "perturbation_data", "ParametricData", "parametric_data",
-           "Fig12Data", "fig12_data"]
+           "progress"]
+
+
+def progress(items, label, min_items=100):
+    """Iterate over ``items``; loops of ``min_items`` or more print ``label: k/N`` on
+    stderr at every tenth (deterministic text, so stored notebook outputs stay stable)."""
+    n = len(items)
+    marks = {max(1, round(n * i / 10)) for i in range(1, 11)} if n >= min_items else set()
+    for k, item in enumerate(items, 1):
+        yield item
+        if k in marks:
+            print(f"{label}: {k}/{n}", file=sys.stderr, flush=True)
 
 
 def lqr_delay_system(V, weighting=1, params=None):
@@ -28,8 +43,6 @@ def lqr_delay_system(V, weighting=1, params=None):
 
 def placement_delay_system(V, f, g, params=None):
     """``(A0, A1)`` of the airfoil under given gains f, g (e.g. Table 8's pole placement)."""
-    from .lqr import join_gain
-    from .model import state_space
 
     A, B = state_space(V, params)
     return A, -B @ join_gain(f, g)
@@ -192,8 +205,6 @@ def response_data(A0, A1, chi=0.01, t_end=2.0, tau_c=None, order=None, y0=None):
     ``tau_c`` defaults to the hybrid prediction of the given Taylor ``order``
     (``None``: the lowest of 3..6 meeting eps).
     """
-    from .simulation import measure_oscillation, simulate
-    from .spectrum import dde_roots
 
     if tau_c is None:
         tau_c = critical_delay_hybrid(A0, A1, order=order).tau_c
@@ -242,8 +253,6 @@ class PerturbationData:
 
 def perturbation_data(V=30.0, gamma=-1.0, n=100, eps_max=1e-8, sweeps=5, seed=0, params=None):
     """Data of Figs. 7 and 8."""
-    from .model import state_space
-    from .placement import paper_poles, perturbed_poles, place_knv0
 
     A, B = state_space(V, params)
     poles = paper_poles(A, gamma)
@@ -290,9 +299,6 @@ def parametric_data(gammas=(-0.5, -1.0, -2.0), speeds=np.linspace(25, 60, 50), s
     and its exact delay margin; the hybrid predictor is checked on ``n_check``
     cases drawn at random.
     """
-    from .model import state_space
-    from .placement import paper_poles, place_knv0
-    from .results import progress
 
     rng = np.random.default_rng(seed)
     cases = [(g, float(V)) for g in gammas for V in speeds]
@@ -314,35 +320,3 @@ def parametric_data(gammas=(-0.5, -1.0, -2.0), speeds=np.linspace(25, 60, 50), s
             hybrid.append(math.nan)
     return ParametricData(np.array(Vs), np.array(gs), np.array(taus), np.array(omegas),
                           np.asarray(sample), np.array(hybrid))
-
-
-@dataclasses.dataclass(frozen=True)
-class Fig12Data:
-    """Fig. 12: (tau_c, omega_c) of both placement families over V, and their correlation.
-
-    ``families[sign]`` is ``(tau_c, omega_c)`` arrays over ``speeds`` (order-5 hybrid
-    prediction); ``R`` the correlation r_ab (Eq. 28) of all gains, V- first then V+,
-    with ``labels`` naming them.
-    """
-
-    speeds: list
-    families: dict
-    R: np.ndarray
-    labels: list
-
-
-def fig12_data(speeds=tuple(range(25, 36)), gamma=-1.0, params=None, order=5):
-    """Data of Fig. 12 for this companion's own placements."""
-    from .lqr import join_gain
-    from .placement import correlation_matrix
-    from .results import own_placement_rows, table11
-
-    rows = table11(speeds, order=order, gains="own", gamma=gamma, airfoil=params)
-    gains = own_placement_rows(speeds, gamma, params)
-    families = {s: (np.array([r["tau_c"] for r in rows if r["case"].endswith(s)]),
-                    np.array([r["omega_c"] for r in rows if r["case"].endswith(s)]))
-                for s in "+-"}
-    ordered = ([r for r in gains if r["case"].endswith("-")]
-               + [r for r in gains if r["case"].endswith("+")])
-    R = correlation_matrix([join_gain(r["f"], r["g"]) for r in ordered])
-    return Fig12Data(list(speeds), families, R, [r["case"] for r in ordered])
