@@ -26,34 +26,17 @@ import numpy as np
 import scipy.linalg
 from scipy.optimize import brentq
 
-from ._validation import finite_array, finite_scalar, integer, square_matrix
+from ._linalg import det_and_derivatives
+from ._validation import finite_array, finite_scalar, integer
+from .system import DelayMargin, DelaySystem
 
-__all__ = ["delay_system", "FrequencySweep", "frequency_sweep", "frontier", "delay_margin_exact",
+__all__ = ["FrequencySweep", "frequency_sweep", "frontier", "delay_margin_exact",
            "characteristic_newton", "default_omega_range", "READINGS"]
 
 _TWO_PI = 2.0 * math.pi
 
 #: The two readings of the frontier tau(omega) = min_k theta_k / omega (see :func:`frontier`).
 READINGS = ("paper", "phase")
-
-
-def delay_system(A0, A1, require_stable=True):
-    """Validate ``(A0, A1)``: finite, square, same size; stable at tau = 0 if required.
-
-    Raises
-    ------
-    ValueError
-        Naming the matrix at fault, or saying that ``A0 + A1`` (the controlled
-        system without delay) is not Hurwitz.
-    """
-    A0 = square_matrix("A0", A0)
-    A1 = square_matrix("A1", A1, A0.shape[0])
-    if require_stable:
-        abscissa = np.linalg.eigvals(A0 + A1).real.max()
-        if abscissa >= 0:
-            raise ValueError("the delayed system must be stable at tau = 0 (A0 + A1 Hurwitz); "
-                             f"its rightmost pole has real part {abscissa:.4g}")
-    return A0, A1
 
 
 def _normalise(A0, A1):
@@ -88,7 +71,7 @@ def default_omega_range(A0, A1):
     ``omega <= w``; balancing makes the bound, like the crossings, independent of
     the units of the state (and it scales with the unit of time).
     """
-    A0, A1 = delay_system(A0, A1, require_stable=False)
+    A0, A1 = DelaySystem(A0, A1, require_stable=False)
     if not np.any(A1):
         raise ValueError("A1 is zero: the delayed term vanishes, there is no crossing to look for")
     scale, B0, B1 = _normalise(A0, A1)
@@ -202,7 +185,7 @@ def frontier(A0, A1, omega, rank=None, reading="paper"):
     >>> frontier([[0.0]], [[-1.0]], w, reading="paper")[0].round(6).tolist()   # |ln|mu| + j pi/2|
     [3.433863, 1.570796, 0.858466]
     """
-    A0, A1 = delay_system(A0, A1, require_stable=False)
+    A0, A1 = DelaySystem(A0, A1, require_stable=False)
     omega = finite_array("omega", omega)
     if np.any(omega <= 0):
         raise ValueError(f"omega (angular frequency, rad/s) must be > 0, got min {omega.min()!r}")
@@ -252,6 +235,20 @@ class FrequencySweep:
     crossing_free: bool
     reading: str = "paper"
 
+    def margin(self):
+        """The smallest crossing of the interval as a :class:`DelayMargin` (method ``"sweep"``).
+
+        Raises
+        ------
+        ValueError
+            If the interval holds no crossing: that is no certificate of stability
+            for every delay (:func:`delay_margin_exact` gives one).
+        """
+        if math.isinf(self.tau_c):
+            raise ValueError("the sweep found no crossing in its interval, which does not prove "
+                             "stability for every delay: use delay_margin_exact")
+        return DelayMargin(self.tau_c, self.omega_c, "sweep")
+
 
 def frequency_sweep(A0, A1, omega_min=None, omega_max=None, n_omega=4001, reading="paper"):
     """Delay margin by frequency sweep (Eqs. 22-25), vectorised over frequencies.
@@ -285,7 +282,7 @@ def frequency_sweep(A0, A1, omega_min=None, omega_max=None, n_omega=4001, readin
     >>> round(s.tau_c, 10), round(s.omega_c, 10)              # pi/2 at omega = 1
     (1.5707963268, 1.0)
     """
-    A0, A1 = delay_system(A0, A1)
+    A0, A1 = DelaySystem(A0, A1)
     omega_min, omega_max = _omega_range(omega_min, omega_max, A0, A1)
     if isinstance(n_omega, bool) or not isinstance(n_omega, (int, np.integer)) \
             or not 3 <= n_omega <= 10**7:
@@ -319,20 +316,11 @@ def frequency_sweep(A0, A1, omega_min=None, omega_max=None, n_omega=4001, readin
 
 
 def _det_and_gradient(A0, A1, omega, tau):
-    """F = det(j omega I - A0 - A1 e^{-j omega tau}) and dF/d(omega, tau), by columns."""
-    n = A0.shape[0]
+    """F = det(j omega I - A0 - A1 e^{-j omega tau}) and dF/d(omega, tau)."""
     e = np.exp(-1j * omega * tau)
-    M = 1j * omega * np.eye(n) - A0 - A1 * e
-    dM = (1j * np.eye(n) + 1j * tau * A1 * e, 1j * omega * A1 * e)
-    grads = []
-    for D in dM:  # d det M = sum_j det(M with column j replaced by column j of dM)
-        g = 0j
-        for j in range(n):
-            Mj = M.copy()
-            Mj[:, j] = D[:, j]
-            g += np.linalg.det(Mj)
-        grads.append(g)
-    return np.linalg.det(M), grads
+    I = np.eye(A0.shape[0])
+    M = 1j * omega * I - A0 - A1 * e
+    return det_and_derivatives(M, (1j * I + 1j * tau * A1 * e, 1j * omega * A1 * e))
 
 
 def characteristic_newton(A0, A1, omega, tau, max_iter=20):
@@ -342,7 +330,7 @@ def characteristic_newton(A0, A1, omega, tau, max_iter=20):
     ``F(omega, tau) = det(j omega I - A0 - A1 exp(-j omega tau))``. The result is
     not checked: see :func:`delay_margin_exact`, which verifies it.
     """
-    A0, A1 = delay_system(A0, A1, require_stable=False)
+    A0, A1 = DelaySystem(A0, A1, require_stable=False)
     return _newton(A0, A1, finite_scalar("omega", omega), finite_scalar("tau", tau),
                    integer("max_iter", max_iter, low=1, high=1000))
 
@@ -461,12 +449,11 @@ def delay_margin_exact(A0, A1, tol=1e-6):
 
     Returns
     -------
-    tau_c : float
-        The delay margin (s): stable for ``0 <= tau < tau_c``; ``inf`` when stable
-        for every delay (certified as above).
-    omega_c : float
-        Angular frequency of the crossing root (rad/s, > 0); ``nan`` when ``tau_c``
-        is inf.
+    DelayMargin
+        ``(tau_c, omega_c)``, method ``"pencil"``: the delay margin (s), stable for
+        ``0 <= tau < tau_c`` (``inf`` when stable for every delay, certified as
+        above), and the frequency of the crossing root (rad/s, > 0; ``nan`` when
+        ``tau_c`` is inf).
 
     Raises
     ------
@@ -481,11 +468,11 @@ def delay_margin_exact(A0, A1, tol=1e-6):
     >>> round(tau_c, 12) == round(2 * math.pi / (3 * math.sqrt(3)), 12), round(omega_c**2, 12)
     (True, 3.0)
     """
-    A0, A1 = delay_system(A0, A1)
+    A0, A1 = DelaySystem(A0, A1)
     tol = finite_scalar("tol", tol, low=0.0, low_open=True, high=1e-2)
     c, B0, B1 = _normalise(A0, A1)
     if not np.any(B1):
-        return math.inf, math.nan  # no delayed term: A0 = A0 + A1 is Hurwitz for every delay
+        return DelayMargin(math.inf, math.nan, "pencil")  # no delayed term: A0 = A0 + A1 is Hurwitz for every delay
     roots, doubtful = _pencil_crossings(B0, B1, tol)
     if doubtful and (not roots or min(t for t, _ in doubtful) < min(t for t, _ in roots)):
         raise ValueError(f"a near-crossing of the pencil at omega = {doubtful[0][1] * c:.6g} rad/s "
@@ -496,6 +483,6 @@ def delay_margin_exact(A0, A1, tol=1e-6):
             raise ValueError("the pencil finds no crossing but the spectral radius of "
                              f"(j omega I - A0)^-1 A1 reaches {rho:.6g} at omega = {w * c:.6g} "
                              "rad/s: the delay margin cannot be certified")
-        return math.inf, math.nan
+        return DelayMargin(math.inf, math.nan, "pencil")
     tau, omega = min(roots)
-    return float(tau / c), float(omega * c)
+    return DelayMargin(tau / c, omega * c, "pencil")

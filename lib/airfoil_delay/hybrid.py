@@ -40,7 +40,8 @@ import numpy as np
 from scipy.optimize import brentq
 
 from ._validation import finite_scalar
-from .delay import _frontier, _omega_range, _reading, delay_margin_exact, delay_system
+from .delay import _frontier, _omega_range, _reading, delay_margin_exact
+from .system import DelayMargin, DelaySystem
 from .taylor import _order, _taylor_eigenvalues, taylor_critical_delay
 from .tracking import match_to
 
@@ -157,6 +158,14 @@ class HybridPrediction:
         """True when the prediction exceeds the exact margin (unsafe side)."""
         return bool(self.tau_c > self.tau_exact)
 
+    def margin(self):
+        """The prediction as a :class:`DelayMargin` (method ``"hybrid order p"``)."""
+        return DelayMargin(self.tau_c, self.omega_c, f"hybrid order {self.order}")
+
+    def exact_margin(self):
+        """The exact margin it is compared with, as a :class:`DelayMargin` (``"pencil"``)."""
+        return DelayMargin(self.tau_exact, self.omega_exact, "pencil")
+
     def __repr__(self):
         return (f"HybridPrediction(tau_c={self.tau_c:.6g}, omega_c={self.omega_c:.6g}, "
                 f"order={self.order}, criterion={self.criterion:.3g}, meets_eps={self.meets_eps}, "
@@ -261,7 +270,7 @@ def critical_delay_hybrid(A0, A1, order=None, eps=1e-2, omega_min=None, omega_ma
         interval or step, an unknown reading, a system stable for every delay, or
         when no primary eigenvalue of the orders tried crosses the imaginary axis.
     """
-    A0, A1 = delay_system(A0, A1)
+    A0, A1 = DelaySystem(A0, A1)
     eps = finite_scalar("eps", eps, low=0.0, low_open=True)
     reading = _reading(reading)
     if order is None and (isinstance(orders, (str, bytes)) or not hasattr(orders, "__iter__")
@@ -396,7 +405,7 @@ def grid_ranges(A0, A1, prediction, d_omega=None, step_spread=0.0, n=41):
     >>> r["re_minus"][1] == 0.0 < r["re_plus"][1], r["re_span"][0] > 0
     (True, True)
     """
-    A0, A1 = delay_system(A0, A1)
+    A0, A1 = DelaySystem(A0, A1)
     if not isinstance(prediction, HybridPrediction) or prediction.candidate is None:
         raise ValueError("prediction must be a HybridPrediction on the frontier (on_frontier True)")
     h = prediction.d_omega if d_omega is None else finite_scalar("d_omega", d_omega, low=0.0,

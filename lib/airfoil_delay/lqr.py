@@ -1,7 +1,7 @@
 """LQR state-feedback design (Sec. 3.1, Eqs. 12-15; Tables 2, 4, 5 and 7).
 
-The gain ``G`` (2 x 4) acts on ``y = [h, alpha, h_dot, alpha_dot]`` through
-``w = -G y``. The paper prints it as the displacement and velocity gains of
+The gain ``G`` (2 x n; n = 4 for the paper's model) acts on
+``y = [h, alpha, h_dot, alpha_dot, ...]`` through ``w = -G y``. The paper prints it as the displacement and velocity gains of
 Eq. (10), ``G = [g^T f^T]``, each printed row by row.
 """
 import dataclasses
@@ -9,14 +9,14 @@ import math
 
 import control
 import numpy as np
-import scipy.linalg
 
-from ._validation import finite_array, finite_scalar, integer, matrix, square_matrix
+from ._validation import finite_array, finite_scalar, integer, square_matrix
 from .model import state_space
+from .system import DelaySystem, plant_and_gain, uncontrollable_mode
 from .tracking import track_eigenvalues
 
 __all__ = ["bryson", "LQRWeighting", "LQR_CASES", "lqr_gain", "split_gain", "join_gain",
-           "closed_loop_poles", "associate_poles", "LQRDesign", "design_lqr", "uncontrollable_mode"]
+           "closed_loop_poles", "associate_poles", "LQRDesign", "design_lqr"]
 
 
 def bryson(maxima):
@@ -94,29 +94,6 @@ def _weighting(weighting):
         return LQR_CASES[weighting]
     raise ValueError(f"weighting must be an LQRWeighting or a Table 7 case in "
                      f"{sorted(LQR_CASES)}, got {weighting!r}")
-
-
-def uncontrollable_mode(A, B, unstable_only=False):
-    """A mode of ``A`` that ``B`` cannot move (PBH: rank [lambda I - A, B] < n), or None.
-
-    The test runs on the balanced system, each block scaled to unit norm, so that
-    its tolerance does not depend on the units of the state or of time (at high
-    speed the entries of A span twelve orders of magnitude). ``unstable_only``
-    tests the closed right half-plane only (stabilisability).
-    """
-    n = A.shape[0]
-    _, (d, _) = scipy.linalg.matrix_balance(np.abs(A) + np.abs(B) @ np.ones((B.shape[1], n)),
-                                            permute=False, separate=True)
-    A, B = A * (d[None, :] / d[:, None]), B / d[:, None]
-    nB = max(np.linalg.norm(B, 2), np.finfo(float).tiny)  # B = 0 leaves [M, 0]: rank-deficient
-    for lam in np.linalg.eigvals(A):
-        if lam.real >= 0 or not unstable_only:
-            M = lam * np.eye(n) - A
-            s = np.linalg.svd(np.hstack([M / max(np.linalg.norm(M, 2), np.finfo(float).tiny), B / nB]),
-                              compute_uv=False)
-            if s[-1] <= 1e-10 * s[0]:
-                return lam
-    return None
 
 
 def lqr_gain(A, B, Q, R):
@@ -203,15 +180,6 @@ def join_gain(f, g):
     return np.hstack([g.T, f.T])
 
 
-def _plant_and_gain(A, B, G):
-    """Validated ``A`` (n x n), ``B`` (n x m) and ``G`` (m x n)."""
-    A = square_matrix("A", A)
-    n = A.shape[0]
-    B = matrix("B", B, (n, None))
-    G = matrix("G", G, (B.shape[1], n))
-    return A, B, G
-
-
 def closed_loop_poles(A, B, G):
     """Eigenvalues of ``A - B G`` (the controlled system without delay).
 
@@ -220,7 +188,7 @@ def closed_loop_poles(A, B, G):
     ValueError
         Unless ``A`` is n x n, ``B`` n x m and ``G`` m x n, real and finite.
     """
-    A, B, G = _plant_and_gain(A, B, G)
+    A, B, G = plant_and_gain(A, B, G)
     return np.linalg.eigvals(A - B @ G)
 
 
@@ -242,7 +210,7 @@ def associate_poles(A, B, G, steps=400):
     open_loop, closed_loop : (n,) complex ndarrays
         ``closed_loop[k]`` is where ``open_loop[k]`` ends.
     """
-    A, B, G = _plant_and_gain(A, B, G)
+    A, B, G = plant_and_gain(A, B, G)
     BG = B @ G
     s = np.linspace(0.0, 1.0, integer("steps", steps, low=10, high=10**5) + 1)[:, None, None]
     path = track_eigenvalues(np.linalg.eigvals(A[None] - s * BG[None]))
@@ -281,8 +249,13 @@ class LQRDesign:
     lambda_uncontrolled: np.ndarray
     lambda_controlled: np.ndarray
 
+    @property
+    def system(self):
+        """The loop with delay, ``u = -G y(t - tau)``: a :class:`DelaySystem` (A0 = A, A1 = -B G)."""
+        return DelaySystem.closed_loop(self.A, self.B, self.G)
 
-def design_lqr(V, weighting=1, params=None):
+
+def design_lqr(V, weighting=1, params=None, aero="quasi-steady"):
     """LQR controller of the airfoil at speed ``V`` (Sec. 4.1-4.2).
 
     Parameters
@@ -292,6 +265,9 @@ def design_lqr(V, weighting=1, params=None):
     weighting : int or LQRWeighting, optional
         A Table 7 case number (1 by default) or custom weights.
     params : AirfoilParameters, optional
+    aero : str, optional
+        The aerodynamic model (:func:`airfoil_delay.model.state_space`). States
+        beyond the weighting's (aerodynamic lags) get no weight in Q.
 
     Returns
     -------
@@ -305,15 +281,21 @@ def design_lqr(V, weighting=1, params=None):
     """
     V = finite_scalar("V", V, low=0.0)
     w = _weighting(weighting)
-    A, B = state_space(V, params)
-    G = lqr_gain(A, B, w.Q, w.R)
-    f, g = split_gain(G)
+    A, B = state_space(V, params, aero)
+    n, q = A.shape[0], w.Q.shape[0]
+    if q > n:
+        raise ValueError(f"the weighting has {q} state weights; the model has {n} states")
+    Q = np.zeros((n, n))
+    Q[:q, :q] = w.Q
+    G = lqr_gain(A, B, Q, w.R)
+    m = B.shape[1]
+    f, g = split_gain(G[:, :2 * m])  # on [h, alpha, h_dot, alpha_dot]; lag gains stay in G
     open_loop, closed = associate_poles(A, B, G)
     up = open_loop.imag > 0
     if up.sum() != 2:
         raise ValueError(f"at V = {V:g} m/s a mode of the uncontrolled airfoil is not "
                          "oscillatory; the paper's pole pairs are undefined")
     order = np.argsort(-open_loop[up].real)
-    return LQRDesign(V=V, weighting=w, A=A, B=B, Q=w.Q, R=w.R, G=G, f=f, g=g,
+    return LQRDesign(V=V, weighting=w, A=A, B=B, Q=Q, R=w.R, G=G, f=f, g=g,
                      lambda_uncontrolled=open_loop[up][order],
                      lambda_controlled=closed[up][order])

@@ -1,8 +1,9 @@
 """Aeroelastic model of the two-degree-of-freedom airfoil (Sec. 2, Eqs. 1-8).
 
-Quasi-steady aerodynamics (Theodorsen's C(k) = 1). Every function takes the flow
-speed ``V`` in m/s as a scalar or an array, and ``params`` (an
-:class:`AirfoilParameters`, Table 1 by default).
+Quasi-steady aerodynamics (Theodorsen's C(k) = 1), chosen by ``aero="quasi-steady"``
+(:data:`AERO_MODELS` holds the models). Every function takes the flow speed ``V`` in
+m/s as a scalar or an array, and ``params`` (an :class:`AirfoilParameters`, Table 1
+by default).
 
 The state is ``y = [h, alpha, h_dot, alpha_dot]`` and the control enters as an
 acceleration (``b = M`` in Eq. 9), so that ``B = [0; I]``: with this choice the
@@ -19,7 +20,7 @@ from .parameters import AirfoilParameters
 from .tracking import match_to, track_eigenvalues
 
 __all__ = [
-    "structural_matrices", "aerodynamic_matrices", "system_matrices", "state_space",
+    "AERO_MODELS", "structural_matrices", "aerodynamic_matrices", "system_matrices", "state_space",
     "eigenvalues", "ModeBranches", "mode_branches", "flutter_speed", "divergence_speed",
     "frequency_crossing",
 ]
@@ -83,29 +84,8 @@ def system_matrices(V, params=None):
     return Ms + Ma, Cs + Ca, Ks + Ka
 
 
-def state_space(V, params=None):
-    """State-space pair (A, B) of Eq. (12) with ``y = [h, alpha, h_dot, alpha_dot]``.
-
-    Parameters
-    ----------
-    V : float or array_like
-        Flow speed(s), m/s, >= 0.
-    params : AirfoilParameters, optional
-        Table 1 by default.
-
-    Returns
-    -------
-    A : ndarray, shape ``np.shape(V) + (4, 4)``
-        ``[[0, I], [-M^-1 K, -M^-1 C]]``.
-    B : (4, 2) ndarray
-        ``[[0], [I]]``: the control is an acceleration (``b = M`` in Eq. 9).
-
-    Examples
-    --------
-    >>> A, B = state_space(30.0)
-    >>> A.shape, B.shape
-    ((4, 4), (4, 2))
-    """
+def _quasi_steady(V, params):
+    """(A, B) of the quasi-steady model (Eqs. 4-8, 12): four states, two inputs."""
     M, C, K = system_matrices(V, params)
     Minv = np.linalg.inv(M)
     A = np.zeros(M.shape[:-2] + (4, 4))
@@ -116,15 +96,58 @@ def state_space(V, params=None):
     return A, B
 
 
-def eigenvalues(V, params=None):
+#: Aerodynamic models by name: ``(V, params) -> (A, B)``, the state space of the
+#: airfoil. The first four states are always ``[h, alpha, h_dot, alpha_dot]`` and the
+#: control enters as an acceleration on them; a model with aerodynamic lag states
+#: appends them after these four (``B`` is zero there), and the delay analysis,
+#: which only sees ``(A0, A1)``, takes it unchanged.
+AERO_MODELS = {"quasi-steady": _quasi_steady}
+
+
+def _aero(aero):
+    if not isinstance(aero, str) or aero not in AERO_MODELS:
+        raise ValueError(f"aero must be one of {', '.join(map(repr, AERO_MODELS))}, got {aero!r}")
+    return AERO_MODELS[aero]
+
+
+def state_space(V, params=None, aero="quasi-steady"):
+    """State-space pair (A, B) of Eq. (12) with ``y = [h, alpha, h_dot, alpha_dot]``.
+
+    Parameters
+    ----------
+    V : float or array_like
+        Flow speed(s), m/s, >= 0.
+    params : AirfoilParameters, optional
+        Table 1 by default.
+    aero : str, optional
+        The aerodynamic model, a key of :data:`AERO_MODELS`: ``"quasi-steady"``
+        (the paper's, Theodorsen's C(k) = 1).
+
+    Returns
+    -------
+    A : ndarray, shape ``np.shape(V) + (n, n)``
+        ``[[0, I], [-M^-1 K, -M^-1 C]]`` (n = 4) for the quasi-steady model.
+    B : (n, 2) ndarray
+        ``[[0], [I]]``: the control is an acceleration (``b = M`` in Eq. 9).
+
+    Examples
+    --------
+    >>> A, B = state_space(30.0)
+    >>> A.shape, B.shape
+    ((4, 4), (4, 2))
+    """
+    return _aero(aero)(V, params)
+
+
+def eigenvalues(V, params=None, aero="quasi-steady"):
     """Eigenvalues of the uncontrolled airfoil (Eq. 8) at speed(s) ``V``.
 
     Returns
     -------
-    ndarray, shape ``np.shape(V) + (4,)``
+    ndarray, shape ``np.shape(V) + (n,)``
         In no particular order; use :func:`mode_branches` to follow modes I and II.
     """
-    return np.linalg.eigvals(state_space(V, params)[0])
+    return np.linalg.eigvals(state_space(V, params, aero)[0])
 
 
 def _upper(eigs):
@@ -151,7 +174,7 @@ class ModeBranches:
     lambda_II: np.ndarray
 
 
-def mode_branches(V, params=None):
+def mode_branches(V, params=None, aero="quasi-steady"):
     """Follow modes I and II by continuity over increasing speeds ``V``.
 
     Parameters
@@ -173,7 +196,7 @@ def mode_branches(V, params=None):
     v = speeds(V)
     if v.ndim != 1 or v.size < 2 or np.any(np.diff(v) <= 0):
         raise ValueError("V must be a 1-D array of at least two increasing speeds")
-    eigs = eigenvalues(v, params)
+    eigs = eigenvalues(v, params, aero)
     n_osc = np.sum(eigs.imag > 0, axis=1)
     if np.any(n_osc != 2):
         bad = v[np.argmax(n_osc != 2)]
@@ -181,18 +204,18 @@ def mode_branches(V, params=None):
                          "an eigenvalue is real")
     # The two eigenvalues of positive imaginary part at each speed; mode I is
     # the lower frequency at V[0], and continuity decides from there on.
-    upper = np.take_along_axis(eigs, np.argsort(eigs.imag, axis=1), axis=1)[:, 2:]
+    upper = np.take_along_axis(eigs, np.argsort(eigs.imag, axis=1), axis=1)[:, -2:]
     tracked = track_eigenvalues(upper)
     return ModeBranches(V=v, lambda_I=tracked[:, 0], lambda_II=tracked[:, 1])
 
 
-def _abscissa_oscillatory(v, params):
+def _abscissa_oscillatory(v, params, aero):
     """Largest real part among eigenvalues with positive imaginary part."""
-    eigs = eigenvalues(v, params)
+    eigs = eigenvalues(v, params, aero)
     return np.max(np.where(eigs.imag > 0, eigs.real, -np.inf), axis=-1)
 
 
-def flutter_speed(params=None, v_max=200.0):
+def flutter_speed(params=None, v_max=200.0, aero="quasi-steady"):
     """Flutter speed V_f and flutter angular frequency omega_f (Sec. 2).
 
     The lowest speed where an oscillatory eigenvalue crosses the imaginary axis,
@@ -205,6 +228,8 @@ def flutter_speed(params=None, v_max=200.0):
         Highest speed searched, m/s (> 0, at most 1e7). The search grid is fine at
         any ``v_max``: steps of at most 0.05 m/s up to 10 m/s, then 0.1 % of the speed,
         so an instability narrower than that may be missed.
+    aero : str, optional
+        The aerodynamic model (see :func:`state_space`).
 
     Returns
     -------
@@ -225,18 +250,19 @@ def flutter_speed(params=None, v_max=200.0):
     (23.46, 24.32)
     """
     v_max = finite_scalar("v_max", v_max, low=0.0, low_open=True, high=1e7)
+    _aero(aero)
     low = np.linspace(0.0, min(v_max, 10.0), 201)
     grid = low if v_max <= 10.0 else np.concatenate(
         [low, np.geomspace(10.0, v_max, int(math.ceil(math.log(v_max / 10.0) / math.log1p(1e-3))) + 1)[1:]])
-    f = _abscissa_oscillatory(grid, params)
+    f = _abscissa_oscillatory(grid, params, aero)
     if f[0] >= 0:
         raise ValueError("the uncontrolled airfoil is not stable at V = 0: no flutter speed")
     above = np.nonzero(f >= 0)[0]
     if above.size == 0:
         raise ValueError(f"no flutter for V in [0, {v_max:g}] m/s; increase v_max")
     k = above[0]
-    V_f = brentq(lambda v: _abscissa_oscillatory(v, params), grid[k - 1], grid[k], xtol=1e-13)
-    eigs = eigenvalues(V_f, params)
+    V_f = brentq(lambda v: _abscissa_oscillatory(v, params, aero), grid[k - 1], grid[k], xtol=1e-13)
+    eigs = eigenvalues(V_f, params, aero)
     up = eigs[eigs.imag > 0]
     return float(V_f), float(up[np.argmax(up.real)].imag)
 
@@ -267,7 +293,7 @@ def divergence_speed(params=None):
     return math.sqrt(min(t)) if t else math.inf
 
 
-def frequency_crossing(params=None, v_min=None, v_max=60.0, dv=0.05):
+def frequency_crossing(params=None, v_min=None, v_max=60.0, dv=0.05, aero="quasi-steady"):
     """Speed above V_f where the frequencies of modes I and II are equal (Sec. 2).
 
     Parameters
@@ -291,14 +317,14 @@ def frequency_crossing(params=None, v_min=None, v_max=60.0, dv=0.05):
         If the interval brackets no crossing.
     """
     if v_min is None:
-        v_min = flutter_speed(params)[0]
+        v_min = flutter_speed(params, aero=aero)[0]
     v_min = finite_scalar("v_min", v_min, low=0.0)
     v_max = finite_scalar("v_max", v_max, low=v_min, low_open=True)
     dv = finite_scalar("dv", dv, low=0.0, low_open=True)
     if (v_max - v_min) / dv > 1e6:
         raise ValueError(f"dv = {dv:g} m/s gives more than 1e6 speeds on [{v_min:g}, {v_max:g}] m/s")
     grid = np.arange(v_min, v_max + dv / 2, dv)
-    br = mode_branches(grid, params)
+    br = mode_branches(grid, params, aero)
     d = br.lambda_I.imag - br.lambda_II.imag
     change = np.nonzero(np.sign(d[1:]) != np.sign(d[:-1]))[0]
     if change.size == 0:
@@ -308,9 +334,9 @@ def frequency_crossing(params=None, v_min=None, v_max=60.0, dv=0.05):
     left = np.array([br.lambda_I[k], br.lambda_II[k]])
 
     def gap(v):
-        lam = match_to(left, _upper(eigenvalues(v, params)))
+        lam = match_to(left, _upper(eigenvalues(v, params, aero)))
         return lam[0].imag - lam[1].imag
 
     V = brentq(gap, grid[k], grid[k + 1], xtol=1e-13)
-    lam = match_to(left, _upper(eigenvalues(V, params)))
+    lam = match_to(left, _upper(eigenvalues(V, params, aero)))
     return float(V), float(lam.imag.mean())

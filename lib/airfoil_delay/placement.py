@@ -29,12 +29,11 @@ import math
 import numpy as np
 
 from ._validation import finite_array, finite_scalar, integer, matrix, square_matrix
-from .lqr import uncontrollable_mode
+from .system import uncontrollable_mode
 from .tracking import match_to
 
-__all__ = ["Placement", "Families", "placement_families", "robust_place", "place_knv0",
-           "paper_poles", "perturbed_poles", "correlation", "correlation_matrix",
-           "eigenvector_condition", "block_correlation", "family_agreement"]
+__all__ = ["Placement", "robust_place", "place_knv0", "paper_poles", "perturbed_poles",
+           "correlation", "correlation_matrix", "eigenvector_condition", "block_correlation"]
 
 _EPS = np.finfo(float).eps
 
@@ -317,91 +316,6 @@ def correlation_matrix(gains):
     return g @ g.T
 
 
-@dataclasses.dataclass(frozen=True)
-class Families:
-    """The two families of robust placements at one speed (Sec. 4.3).
-
-    Attributes
-    ----------
-    plus, minus : Placement
-        A converged representative of each family: ``plus`` raises the flutter
-        frequency at tau_c above omega_0 (Delta omega_c > 0, case V+), ``minus``
-        lowers it (case V-).
-    tau_c, omega_c : dict
-        ``{"+": ..., "-": ...}`` exact critical delay and frequency of each.
-    omega_0 : float
-        Imaginary part of lambda_1 (the controlled pair that becomes unstable).
-    counts : dict
-        How many of the random starts converged to each family.
-    """
-
-    plus: Placement
-    minus: Placement
-    tau_c: dict
-    omega_c: dict
-    omega_0: float
-    counts: dict
-
-
-def _moved_frequency(A, poles):
-    """|Im| of the one placed pair that is not a pole of ``A`` (lambda_1 of Eq. 16)."""
-    lam = np.linalg.eigvals(A)
-    p = np.asarray(poles, dtype=complex)
-    scale = max(1.0, np.abs(lam).max())
-    moved = [z for z in p[p.imag > 1e-12 * scale]
-             if np.min(np.abs(lam - z)) > 1e-8 * max(1.0, abs(z))]
-    if len(moved) != 1:
-        raise ValueError(f"omega_0 is ambiguous: {len(moved)} placed pole pairs differ from the poles "
-                         "of A (Eq. 16 moves exactly one); give omega_0")
-    return float(abs(moved[0].imag))
-
-
-def placement_families(A, B, poles, n_starts=40, sweeps=50, seed=0, omega_0=None):
-    """Run KNV method 0 from random rotations of the null-space bases, to convergence.
-
-    Every converged solution has the same robustness measure cond(X), yet they
-    fall into two families with very different critical delays; they are told
-    apart by the sign of Delta omega_c = (omega_c - omega_0) / omega_0.
-
-    Parameters
-    ----------
-    A, B, poles : see :func:`place_knv0`
-    n_starts : int, optional
-        Random starts, in [2, 1e5].
-    sweeps : int, optional
-        Sweeps of method 0 from each start.
-    seed : int, optional
-    omega_0 : float, optional
-        The frequency Delta omega_c is measured from, rad/s (> 0): by default that of
-        the one placed pair that is not a pole of ``A`` (lambda_1 of Eq. 16), in
-        whatever order the poles are given.
-
-    Raises
-    ------
-    ValueError
-        On bad input, an ambiguous omega_0, or if one of the two families is not
-        found from the starts tried.
-    """
-    from .delay import delay_margin_exact
-
-    A = square_matrix("A", A)
-    n_starts = integer("n_starts", n_starts, low=2, high=10**5)
-    omega_0 = (_moved_frequency(A, poles) if omega_0 is None
-               else finite_scalar("omega_0", omega_0, low=0.0, low_open=True))
-    rng = np.random.default_rng(seed)
-    found = {"+": [], "-": []}
-    for _ in range(n_starts):
-        r = place_knv0(A, B, poles, sweeps=sweeps, rotate=rng)
-        tau, omega = delay_margin_exact(A, -B @ r.G)
-        found["+" if omega > omega_0 else "-"].append((r.condition, r, tau, omega))
-    if not found["+"] or not found["-"]:
-        raise ValueError(f"only one family found from {n_starts} starts; try more")
-    best = {k: min(v, key=lambda x: x[0]) for k, v in found.items()}
-    return Families(best["+"][1], best["-"][1], {k: v[2] for k, v in best.items()},
-                    {k: v[3] for k, v in best.items()}, omega_0,
-                    {k: len(v) for k, v in found.items()})
-
-
 def block_correlation(R, groups):
     """Smallest r_ab within a group and largest across groups (Figs. 8 and 12).
 
@@ -422,25 +336,3 @@ def block_correlation(R, groups):
     within = min(R[np.ix_(g == s, g == s)].min() for s in labels)
     across = max(R[np.ix_(g == a, g == b)].max() for a in labels for b in labels if a != b)
     return float(within), float(across)
-
-
-def family_agreement(A, B, printed, computed):
-    """How printed gains compare with computed ones of the same family.
-
-    Parameters
-    ----------
-    A, B : arrays
-        The plant at the speed of the gains.
-    printed, computed : (m, n) arrays
-        Two gains ``G`` (``u = -G y``).
-
-    Returns
-    -------
-    r_ab : float
-        Eq. (28) between them.
-    tau_printed, tau_computed : float
-        Their exact critical delays.
-    """
-    from .delay import delay_margin_exact
-    return (correlation(printed, computed), delay_margin_exact(A, -B @ printed)[0],
-            delay_margin_exact(A, -B @ computed)[0])

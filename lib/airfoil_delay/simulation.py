@@ -17,7 +17,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ._validation import finite_array, finite_scalar
-from .delay import delay_system
+from .system import DelaySystem
 
 __all__ = ["Simulation", "simulate", "Oscillation", "measure_oscillation", "default_y0"]
 
@@ -48,10 +48,11 @@ class Simulation:
 MAX_INTERVALS = 20_000
 
 
-def default_y0(n):
-    """The small displacement disturbance: 1e-3 on the displacements, 0 on the velocities."""
+def default_y0(n, displacements=None):
+    """The small displacement disturbance: 1e-3 on the first ``displacements`` states
+    (``n // 2`` by default, a second-order model's), 0 on the others."""
     y0 = np.zeros(n)
-    y0[: n // 2] = 1e-3
+    y0[: n // 2 if displacements is None else displacements] = 1e-3
     return y0
 
 
@@ -92,7 +93,7 @@ def simulate(A0, A1, tau, t_end, y0=None, dt=None, history=None, rtol=1e-10, ato
     >>> round(float(s.y[-1, 0]), 10)          # x' = -x(t - 1), x = 1 for t <= 0: -1/6
     -0.1666666667
     """
-    A0, A1 = delay_system(A0, A1, require_stable=False)
+    A0, A1 = DelaySystem(A0, A1, require_stable=False)
     n = A0.shape[0]
     tau = finite_scalar("tau", tau, low=0.0)
     t_end = finite_scalar("t_end", t_end, low=0.0, low_open=True)

@@ -10,9 +10,10 @@ import math
 
 import numpy as np
 
+from ._linalg import det_and_derivatives
 from ._validation import finite_array, finite_scalar, integer
-from .delay import delay_system
-from .tracking import match_to
+from .system import DelaySystem
+from .tracking import follow
 
 __all__ = ["cheb", "dde_roots", "newton_root", "track_dde_roots"]
 
@@ -34,7 +35,7 @@ def cheb(N):
 
 def newton_root(A0, A1, tau, s, max_iter=30):
     """Polish a characteristic root ``s`` of Eq. (24) by Newton's method on the determinant."""
-    A0, A1 = delay_system(A0, A1, require_stable=False)
+    A0, A1 = DelaySystem(A0, A1, require_stable=False)
     tau = finite_scalar("tau", tau, low=0.0)
     s = complex(s)
     if not (math.isfinite(s.real) and math.isfinite(s.imag)):
@@ -43,17 +44,10 @@ def newton_root(A0, A1, tau, s, max_iter=30):
 
 
 def _newton_root(A0, A1, tau, s, max_iter=30):
-    n = A0.shape[0]
+    I = np.eye(A0.shape[0])
     for _ in range(max_iter):
         e = np.exp(-s * tau)
-        M = s * np.eye(n) - A0 - A1 * e
-        dM = np.eye(n) + tau * A1 * e
-        f = np.linalg.det(M)
-        df = 0j
-        for j in range(n):  # d det M = sum_j det(M with column j from dM)
-            Mj = M.copy()
-            Mj[:, j] = dM[:, j]
-            df += np.linalg.det(Mj)
+        f, (df,) = det_and_derivatives(s * I - A0 - A1 * e, (I + tau * A1 * e,))
         if df == 0:
             break
         step = f / df
@@ -89,7 +83,7 @@ def dde_roots(A0, A1, tau, n_roots=None, N=24, polish=True):
     >>> np.round(r.imag, 10).tolist(), bool(np.all(np.abs(r.real) < 1e-12))  # +-1j
     ([1.0, -1.0], True)
     """
-    A0, A1 = delay_system(A0, A1, require_stable=False)
+    A0, A1 = DelaySystem(A0, A1, require_stable=False)
     tau = finite_scalar("tau", tau, low=0.0)
     n = A0.shape[0]
     N = integer("N", N, low=8, high=400)
@@ -119,16 +113,12 @@ def track_dde_roots(A0, A1, taus, N=24):
     (len(taus), n) complex ndarray
         Column k starts at the k-th pole of ``A0 + A1`` at ``taus[0] = 0``.
     """
-    A0, A1 = delay_system(A0, A1)
+    A0, A1 = DelaySystem(A0, A1)
     taus = finite_array("taus", taus)
     if taus.ndim != 1 or taus.size < 2 or taus[0] != 0 or np.any(np.diff(taus) <= 0):
         raise ValueError("taus must be increasing delays starting at 0")
     n = A0.shape[0]
-    out = np.empty((taus.size, n), dtype=complex)
-    out[0] = np.linalg.eigvals(A0 + A1)
-    for k in range(1, taus.size):
-        guess = 2 * out[k - 1] - out[k - 2] if k >= 2 else out[k - 1]
-        cand = dde_roots(A0, A1, taus[k], n_roots=3 * n, N=N, polish=False)
-        out[k] = [_newton_root(A0, A1, taus[k], s) for s in match_to(guess, cand)]
-    return out
+    candidates = (dde_roots(A0, A1, t, n_roots=3 * n, N=N, polish=False) for t in taus[1:])
+    return follow(np.linalg.eigvals(A0 + A1), candidates,
+                  refine=lambda k, roots: [_newton_root(A0, A1, taus[k], s) for s in roots])
 

@@ -25,8 +25,8 @@ import numpy as np
 from scipy.optimize import brentq
 
 from ._validation import finite_array, finite_scalar, integer, square_matrix
-from .delay import delay_system
-from .tracking import match_to
+from .system import DelaySystem
+from .tracking import follow, match_to
 
 __all__ = ["taylor_coefficients", "taylor_eigenvalues", "n_finite", "track_primary",
            "taylor_critical_delay", "paper_pencil"]
@@ -92,7 +92,7 @@ def taylor_eigenvalues(A0, A1, tau, order):
     >>> lam.real.round(12).tolist()                           # (1 - tau) s = -1
     [-2.0]
     """
-    A0, A1 = delay_system(A0, A1)
+    A0, A1 = DelaySystem(A0, A1)
     return _taylor_eigenvalues(A0, A1, _taus(tau), _order(order))
 
 
@@ -134,18 +134,12 @@ def track_primary(A0, A1, taus, order):
     (N, n) complex ndarray
         Column k starts at the k-th pole of ``A0 + A1``.
     """
-    A0, A1 = delay_system(A0, A1)
+    A0, A1 = DelaySystem(A0, A1)
     taus = _taus(taus)
     if taus.ndim != 1 or taus.size < 2 or taus[0] != 0 or np.any(np.diff(taus) <= 0):
         raise ValueError("taus must be increasing delays starting at 0")
     lam = _taylor_eigenvalues(A0, A1, taus, _order(order))
-    n = A0.shape[0]
-    out = np.empty((taus.size, n), dtype=complex)
-    out[0] = np.linalg.eigvals(A0 + A1)
-    out[1] = match_to(out[0], lam[1])
-    for k in range(2, taus.size):
-        out[k] = match_to(2 * out[k - 1] - out[k - 2], lam[k])
-    return out
+    return follow(np.linalg.eigvals(A0 + A1), lam[1:])
 
 
 def taylor_critical_delay(A0, A1, order, tau_max, steps=400):
@@ -161,7 +155,7 @@ def taylor_critical_delay(A0, A1, order, tau_max, steps=400):
     eigenvalue : complex
         The primary eigenvalue at ``tau`` (positive imaginary part), ``nan`` if none.
     """
-    A0, A1 = delay_system(A0, A1)
+    A0, A1 = DelaySystem(A0, A1)
     p = _order(order)
     tau_max = finite_scalar("tau_max", tau_max, low=0.0, low_open=True)
     taus = np.linspace(0.0, tau_max, integer("steps", steps, low=2, high=10**6) + 1)

@@ -8,7 +8,7 @@ extrapolated prediction.
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
-__all__ = ["track_eigenvalues", "match_to"]
+__all__ = ["track_eigenvalues", "follow", "match_to"]
 
 
 def match_to(reference, candidates):
@@ -37,6 +37,34 @@ def match_to(reference, candidates):
     return out
 
 
+def follow(start, candidates, refine=None):
+    """Follow ``start`` through successive sets of candidates, one branch per entry.
+
+    Each step is matched one-to-one (:func:`match_to`) to a linear extrapolation of
+    the last two steps; ``refine(k, matched)`` may polish the matched values of
+    step ``k`` (e.g. Newton on the true equation) before they serve the next step.
+
+    Parameters
+    ----------
+    start : (n,) complex array
+        The branches at the first step.
+    candidates : iterable of (m_k,) complex arrays, m_k >= n
+        The values at each further step, in any order.
+    refine : callable, optional
+
+    Returns
+    -------
+    (1 + K, n) complex ndarray
+        Row 0 is ``start``; column k follows the branch that starts at ``start[k]``.
+    """
+    out = [np.atleast_1d(np.asarray(start, dtype=complex))]
+    for k, cand in enumerate(candidates, 1):
+        predicted = 2 * out[-1] - out[-2] if len(out) >= 2 else out[-1]
+        matched = match_to(predicted, cand)
+        out.append(np.asarray(refine(k, matched), dtype=complex) if refine else matched)
+    return np.array(out)
+
+
 def track_eigenvalues(eigs):
     """Reorder eigenvalues step by step so that each column is a continuous branch.
 
@@ -61,9 +89,4 @@ def track_eigenvalues(eigs):
     eigs = np.asarray(eigs, dtype=complex)
     if eigs.ndim != 2:
         raise ValueError(f"eigs must be a 2-D array (steps x eigenvalues), got shape {eigs.shape}")
-    out = np.empty_like(eigs)
-    out[0] = eigs[0]
-    for k in range(1, eigs.shape[0]):
-        predicted = 2 * out[k - 1] - out[k - 2] if k >= 2 else out[k - 1]
-        out[k] = match_to(predicted, eigs[k])
-    return out
+    return follow(eigs[0], eigs[1:])

@@ -1,0 +1,179 @@
+"""Rewrite ``data/errata.json`` on request, and say exactly what changes.
+
+The regression test never writes the errata: it fails on a disagreement that is
+not listed, on a listed one that no longer holds and on one whose computed value
+moved. When a change of the code is meant to move numbers, this command shows
+the consequences and, with ``--write``, records them::
+
+    python -m airfoil_delay.paper.errata            # what would change; exit status 1 if anything
+    python -m airfoil_delay.paper.errata --write    # apply it (atomically)
+
+It prints every erratum **added** (a new disagreement), **removed** (one that now
+agrees) and **moved** (its computed or exact value changed), then the count kept.
+A new entry gets its evidence from :func:`airfoil_delay.paper.grid.explain_row`
+for the numbers read on the paper's frequency grid; any other gets the evidence
+``UNREVIEWED``, which fails the regression until a person writes why the paper,
+not the code, is wrong (an erratum accuses the paper). A moved entry keeps its
+evidence, and is printed so that it can be reread.
+"""
+import argparse
+import dataclasses
+import json
+import math
+import sys
+
+from .grid import explain_row
+from .paths import errata_path, relative, write_atomic
+from .published import flatten, load_table
+from .regression import GRID_COLUMNS, load_errata, tolerance
+from .registry import RESULTS, owner, reproduce
+
+__all__ = ["Plan", "plan", "apply", "UNREVIEWED"]
+
+UNREVIEWED = "UNREVIEWED"
+
+ABOUT = ("Disagreements between the paper's printed numbers and this companion's computation. "
+         "'published' is the printed value, 'computed' the library's (to four digits beyond the "
+         "printed precision), 'exact' the value of the independent method named in "
+         "'exact_method', 'evidence' why the computed value is believed right. "
+         "tests/test_regression.py fails on any disagreement not listed here and on any entry "
+         "that no longer holds; `python -m airfoil_delay.paper.errata` rewrites this file on request "
+         "and prints what changed.")
+
+_HYBRID_TABLES = ("table3", "table6", "table9", "table11")
+
+#: For quotes of the text: what the result's ``reference=True`` rows hold.
+TEXT_EXACT = {"fig7": "delay_margin_exact of every gain (signs of Delta omega_c from exact crossings)"}
+
+
+@dataclasses.dataclass
+class Plan:
+    """What :func:`apply` would do: entries added, removed, moved (old, new), and kept."""
+
+    added: list
+    removed: list
+    moved: list
+    kept: int
+
+    @property
+    def empty(self):
+        return not (self.added or self.removed or self.moved)
+
+    def text(self):
+        """The changes, one line each, and the totals."""
+        lines = []
+        for e in self.added:
+            lines.append(f"added    {e['table']} | {e['key']}: published {e['published']}, "
+                         f"computed {e['computed']}" + ("  [evidence UNREVIEWED]"
+                                                        if e["evidence"] == UNREVIEWED else ""))
+        for e in self.removed:
+            lines.append(f"removed  {e['table']} | {e['key']}: now agrees (published {e['published']})")
+        for old, new in self.moved:
+            lines.append(f"moved    {old['table']} | {old['key']}: computed {old['computed']} -> "
+                         f"{new['computed']}, exact {old['exact']} -> {new['exact']} (reread its evidence)")
+        lines.append(f"{len(self.added)} added, {len(self.removed)} removed, {len(self.moved)} moved, "
+                     f"{self.kept} kept")
+        return "\n".join(lines)
+
+
+def _rounded(x, decimals):
+    return None if x is None or not math.isfinite(x) else round(float(x), decimals + 4)
+
+
+def _differs(a, b, decimals):
+    if a is None or b is None:
+        return (a is None) != (b is None)
+    return abs(a - b) > tolerance(decimals + 3)
+
+
+def _dumps(body):
+    """JSON with one erratum per line (small diffs when entries change)."""
+    lines = ",\n".join("  " + json.dumps(e, ensure_ascii=False) for e in body["errata"])
+    return ('{\n "about": ' + json.dumps(body["about"], ensure_ascii=False) + ',\n "errata": [\n'
+            + lines + "\n ]\n}\n")
+
+
+def _exact(table, key, result_id, refs):
+    if result_id not in refs:
+        refs[result_id] = flatten(load_table(table), reproduce(result_id, reference=True).rows)
+    column = key.split(" | ")[-1]
+    value = refs[result_id].get(key, (math.nan,))[0]
+    if RESULTS[result_id][1].same_quantity_reference:
+        return value, "airfoil_delay.reference (an independent method for the same quantity)"
+    if table in _HYBRID_TABLES and column in ("tau_c", "omega_c"):
+        return value, "delay_margin_exact (true critical delay, not the Taylor prediction)"
+    if column in GRID_COLUMNS:
+        return None, "none: a value read on the paper's frequency grid has no exact counterpart"
+    if result_id in TEXT_EXACT:
+        return value, TEXT_EXACT[result_id]
+    return None, "none (no independent method for this quantity)"
+
+
+def plan(results=None):
+    """Compare today's checks of ``results`` (ids of
+    :data:`airfoil_delay.paper.registry.RESULTS`, default all) with
+    ``data/errata.json``; entries of other results are left as they are."""
+    errata = load_errata()
+    checks = {}
+    for rid in RESULTS if results is None else results:
+        for c in reproduce(rid).checks():
+            checks[(c.table, c.key)] = c
+    refs = {}
+    added, removed, moved, kept = [], [], [], 0
+    for (table, key), c in checks.items():
+        listed = errata.get((table, key))
+        if c.status in ("match", "stale erratum") and listed is None:
+            continue
+        if c.status == "stale erratum":
+            removed.append(listed)
+            continue
+        if c.status == "pending":
+            continue  # nothing computed: the regression fails on it; no erratum can help
+        exact, method = _exact(table, key, owner(table, key), refs)
+        entry = {"table": table, "key": key, "published": c.published,
+                 "computed": _rounded(c.computed, c.decimals),
+                 "exact": _rounded(exact, c.decimals), "exact_method": method}
+        if listed is None:
+            label, _, column = key.rpartition(" | ")
+            evidence = explain_row(table, label) if column in GRID_COLUMNS and table in _HYBRID_TABLES \
+                else UNREVIEWED
+            added.append({**entry, "evidence": evidence})
+        elif c.status == "drifted erratum" or _differs(listed.get("exact"), entry["exact"], c.decimals):
+            new = {**listed, "computed": entry["computed"], "exact": entry["exact"]}
+            label, _, column = key.rpartition(" | ")
+            if column in GRID_COLUMNS and table in _HYBRID_TABLES:  # generated: regenerate
+                new.update(exact_method=method, evidence=explain_row(table, label))
+            moved.append((listed, new))
+        else:
+            kept += 1
+    return Plan(added, removed, moved, kept)
+
+
+def apply(p):
+    """Write the errata file with ``p`` applied; return its path (relative)."""
+    path = errata_path()
+    entries = json.loads(path.read_text(encoding="utf-8"))["errata"] if path.is_file() else []
+    gone = {(e["table"], e["key"]) for e in p.removed}
+    new = {(old["table"], old["key"]): n for old, n in p.moved}
+    entries = [new.get((e["table"], e["key"]), e) for e in entries if (e["table"], e["key"]) not in gone]
+    entries += p.added
+    body = {"about": ABOUT, "errata": entries}
+    write_atomic(path, _dumps(body))
+    return relative(path)
+
+
+def main(argv=None):  # pragma: no cover - a command, exercised by hand and in tests/test_errata.py
+    parser = argparse.ArgumentParser(prog="python -m airfoil_delay.paper.errata", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--write", action="store_true", help="apply the changes to data/errata.json")
+    args = parser.parse_args(argv)
+    p = plan()
+    print(p.text())
+    if args.write and not p.empty:
+        print(f"wrote {apply(p)}")
+        return 0
+    return 0 if p.empty else 1
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,105 @@
+"""Where the companion's data and figures live, whatever the working directory.
+
+papermill and nbval start notebooks in different folders, so every path is taken
+from the project root: ``$AIRFOIL_DELAY_ROOT`` when set, else the nearest folder
+above the working directory holding ``data/published``, else the checkout this
+package was installed from.
+"""
+import hashlib
+import json
+import os
+from pathlib import Path
+
+__all__ = ["project_root", "published_dir", "computed_dir", "figures_dir", "errata_path",
+           "output_dir", "relative", "absolute", "write_atomic"]
+
+
+def _is_root(path):
+    return (path / "data" / "published").is_dir()
+
+
+def project_root():
+    """The companion's root folder (holding ``data/``, ``figures/``, ``notebooks/``)."""
+    env = os.environ.get("AIRFOIL_DELAY_ROOT")
+    if env:
+        root = Path(env).resolve()
+        if not _is_root(root):
+            raise FileNotFoundError(f"AIRFOIL_DELAY_ROOT={env} has no data/published folder")
+        return root
+    cwd = Path.cwd().resolve()
+    for base in (cwd, *cwd.parents):
+        if _is_root(base):
+            return base
+    installed = Path(__file__).resolve().parents[3]
+    if _is_root(installed):
+        return installed
+    raise FileNotFoundError("cannot find the companion's root (a folder with data/published); "
+                            "run from inside the checkout or set AIRFOIL_DELAY_ROOT")
+
+
+def published_dir():
+    """``data/published``: the paper's numbers, transcribed once."""
+    return project_root() / "data" / "published"
+
+
+def errata_path():
+    """``data/errata.json``: each disagreement between code and paper, with evidence."""
+    return project_root() / "data" / "errata.json"
+
+
+def computed_dir():
+    """``data/computed``: what the notebooks compute in the paper's setting."""
+    return project_root() / "data" / "computed"
+
+
+def figures_dir():
+    """``figures``: the regenerated figures in the paper's setting."""
+    return project_root() / "figures"
+
+
+def output_dir(kind, paper_setting=True, setting=None):
+    """Folder for an output: the paper's folders, or a separate one for other settings.
+
+    A rerun with other parameters (papermill ``-p``) must not overwrite the paper's
+    figures and data, so it writes to ``build/custom/<hash of the setting>/``.
+
+    Parameters
+    ----------
+    kind : {"figures", "computed"}
+    paper_setting : bool
+    setting : dict, optional
+        The parameters of the run (JSON-serialisable), naming the custom folder.
+    """
+    if kind not in ("figures", "computed"):
+        raise ValueError(f"kind must be 'figures' or 'computed', got {kind!r}")
+    if paper_setting:
+        path = figures_dir() if kind == "figures" else computed_dir()
+    else:
+        text = json.dumps(setting or {}, sort_keys=True, default=str)
+        tag = hashlib.sha256(text.encode()).hexdigest()[:10]
+        path = project_root() / "build" / "custom" / tag / kind
+    path.mkdir(parents=True, exist_ok=True)
+    return path
+
+
+def relative(path):
+    """``path`` relative to the project root, for printing (no machine paths)."""
+    try:
+        return Path(path).resolve().relative_to(project_root()).as_posix()
+    except ValueError:
+        return Path(path).name
+
+
+def absolute(relative_path):
+    """The absolute path of a path given relative to the project root."""
+    return project_root() / relative_path
+
+
+def write_atomic(path, text):
+    """Write ``text`` to ``path`` through a temporary file and a rename, so that an
+    interrupted run leaves the old file or the new one, never half of one."""
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(text, encoding="utf-8")
+    os.replace(tmp, path)
+    return path

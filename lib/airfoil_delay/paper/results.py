@@ -1,0 +1,218 @@
+"""Computed rows of one published table, compared with the paper and saved.
+
+A :class:`Result` holds rows shaped like the paper's table, printed at the paper's
+precision (:mod:`airfoil_delay.paper.tables`), compared with the published numbers
+only in the paper's setting (:mod:`airfoil_delay.paper.regression`) and saved to
+``data/computed`` or, for any other setting, ``build/custom``. Which rows belong to
+which item of the paper is declared in :mod:`airfoil_delay.paper.registry`; the
+functions that compute them live in the modules of the paper's sections.
+"""
+import dataclasses
+import json
+import math
+
+import numpy as np
+
+from ..hybrid import critical_delay_hybrid, grid_ranges
+from ..lqr import join_gain
+from ..model import state_space
+from ..families import family_agreement
+from ..parameters import AirfoilParameters
+from .grid import STEP_SPREAD
+from .paths import output_dir, relative, write_atomic
+from .published import load_table
+from .regression import compare_rows, format_checks
+from .tables import render, render_versus
+
+__all__ = ["Result", "params_of", "same_setting", "PAPER_SPEEDS", "pair", "prediction_row", "round_sig"]
+
+#: The speeds of Tables 4-6, m/s.
+PAPER_SPEEDS = tuple(range(25, 61))
+
+
+def pair(z):
+    """``[Re z, |Im z|]``: a printed pole pair."""
+    return [float(np.real(z)), float(abs(np.imag(z)))]
+
+
+def params_of(value):
+    """An :class:`AirfoilParameters` from None, a dict of Table 1 fields to change, or one."""
+    if value is None or isinstance(value, AirfoilParameters):
+        return value or AirfoilParameters()
+    if isinstance(value, dict):
+        return AirfoilParameters(**value)
+    raise ValueError("airfoil must be None, a dict of Table 1 fields or an AirfoilParameters")
+
+
+def _same(a, b):
+    if isinstance(a, bool) or isinstance(b, bool):
+        return a is b
+    if isinstance(a, (int, float)) and isinstance(b, (int, float)):
+        return a == b
+    if isinstance(a, (list, tuple, range)) and isinstance(b, (list, tuple, range)):
+        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b))
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(_same(a[k], b[k]) for k in a)
+    return a == b
+
+
+def same_setting(values, defaults):
+    """Whether ``values`` is the setting ``defaults``: the one test of "the paper's setting".
+
+    Numbers compare numerically (``30 == 30.0``), sequences element-wise (a range,
+    tuple or list alike), and an ``airfoil`` or ``params`` compares resolved
+    (``{}``, ``None``, ``{"m": 2.049}`` and Table 1 are the same airfoil).
+    """
+    if values.keys() != defaults.keys():
+        return False
+    for k in defaults:
+        a, b = values[k], defaults[k]
+        if k in ("airfoil", "params"):
+            if params_of(a) != params_of(b):
+                return False
+        elif not _same(a, b):
+            return False
+    return True
+
+
+def prediction_row(A0, A1, order, eps, d_omega, reading):
+    """One row of Tables 3, 6, 9, 11: the hybrid prediction, the grid's ranges, the exact margin.
+
+    ``grid`` holds what a uniform grid of step ``d_omega`` (the paper's, inferred in
+    :mod:`airfoil_delay.paper.grid`) can print for the grid-read columns; ``gap`` is
+    the prediction's relative distance to the exact margin (positive: unsafe side).
+    """
+    r = critical_delay_hybrid(A0, A1, order=order, eps=eps, d_omega=d_omega, reading=reading)
+    row = {"order": r.order, "tau_c": r.tau_c, "omega_c": r.omega_c, "criterion": r.criterion,
+           "re_minus": r.re_minus, "re_plus": r.re_plus, "tau_exact": r.tau_exact,
+           "omega_exact": r.omega_exact, "gap": r.gap}
+    if r.on_frontier:
+        ranges = grid_ranges(A0, A1, r, step_spread=STEP_SPREAD)
+        row["grid"] = {k: list(v) for k, v in ranges.items()}
+    return row
+
+
+def round_sig(x, sig=10):
+    """Round floats for stable JSON (platform BLAS differences stay below 1e-10)."""
+    if isinstance(x, float):
+        return None if not math.isfinite(x) else float(f"{x:.{sig}g}")
+    if isinstance(x, list):
+        return [round_sig(v, sig) for v in x]
+    if isinstance(x, dict):
+        return {k: round_sig(v, sig) for k, v in x.items()}
+    return x
+
+
+@dataclasses.dataclass
+class Result:
+    """Computed rows of one result, with what is needed to compare and save them.
+
+    Attributes
+    ----------
+    id : str
+        ``"table2"``, ``"fig2"``, ...
+    table : str
+        The published table compared with (``"text"`` for quoted numbers).
+    rows : list of dict
+        Rows shaped like the published ones.
+    setting : dict
+        The parameters used.
+    paper_setting : bool
+        Whether they are the paper's (only then is the comparison meaningful).
+    defaults : dict
+        The paper's setting, in the one form it is saved in.
+    func : callable
+        ``func(reference=False, **setting)`` gives the rows (``reference=True``: by
+        the independent methods, for :meth:`versus_exact`).
+    quote_group : str
+        For quotes of the text (``table == "text"``): the ``result`` field of the
+        quotes that belong here.
+    same_quantity_reference : bool
+        Whether the ``reference=True`` rows hold the same quantities by other methods
+        (else they hold the exact delay margin beside a prediction).
+    """
+
+    id: str
+    table: str
+    rows: list
+    setting: dict
+    paper_setting: bool
+    defaults: dict = None
+    func: object = None
+    quote_group: str = None
+    same_quantity_reference: bool = False
+
+    def meta(self):
+        return load_table(self.table)
+
+    def checks(self):
+        """Comparison with the published numbers (see :mod:`airfoil_delay.paper.regression`)."""
+        if not self.paper_setting:
+            raise ValueError("the comparison with the paper needs the paper's setting; "
+                             f"this run used {self.setting}")
+        checks = compare_rows(self.table, self.rows)
+        if self.table == "text":  # only the quotes that belong to this result
+            mine = {f"{r['quantity']} | value" for r in self.meta()["rows"]
+                    if r["result"] == self.quote_group}
+            checks = [c for c in checks if c.key in mine]
+        return checks
+
+    def comparison(self, show="differences"):
+        """Text summary of :meth:`checks`: counts by class, then the numbers not matched
+        at printed precision."""
+        if not self.paper_setting:
+            return f"Setting {self.setting} differs from the paper's: no published numbers to compare."
+        return format_checks(self.checks(), show=show)
+
+    def render(self, compare=None, columns=None):
+        """The rows in the paper's layout and precision; published rows beside them
+        in the paper's setting (see :func:`airfoil_delay.paper.tables.render`)."""
+        compare = self.paper_setting if compare is None else compare
+        rows = self.rows
+        if self.table == "text":  # quoted numbers: one line each
+            columns = columns or ["value"]
+            pub = {r["quantity"]: r for r in self.meta()["rows"]}
+            rows = [{**r, "decimals": pub[r["quantity"]]["decimals"]} for r in rows]
+        return render(self.table, rows, compare=compare and self.paper_setting, columns=columns)
+
+    def versus_exact(self, columns=("tau_c", "omega_c")):
+        """The rows beside the independent reference (for Tables 3 and 6, the exact
+        delay margin), with the difference per row."""
+        reference = self.func(reference=True, **self.setting)
+        return render_versus(self.table, self.rows, reference, columns,
+                             names=("library", "reference") if self.same_quantity_reference
+                             else ("hybrid", "exact"))
+
+    def gain_agreement(self):
+        """For Tables 8 and 10: per case, r_ab (Eq. 28) between the printed and the computed
+        gain and the exact critical delay of each, as text (the gains themselves differ:
+        the placement is not unique)."""
+        if self.table not in ("table8", "table10") or not self.paper_setting:
+            raise ValueError("gain_agreement compares Tables 8 and 10 in the paper's setting")
+        own = {r["case"]: join_gain(r["f"], r["g"]) for r in self.rows}
+        lines = []
+        for r in self.published():
+            A, B = state_space(float(r["case"][:-1]), params_of(self.setting.get("airfoil")))
+            rab, t_p, t_c = family_agreement(A, B, join_gain(r["f"], r["g"]), own[r["case"]])
+            lines.append(f"{r['case']:>4}: r_ab(printed, computed) = {rab:.5f}; exact tau_c "
+                         f"printed gain {t_p:.4f} s, computed gain {t_c:.4f} s")
+        return "\n".join(lines)
+
+    def published(self):
+        """The published rows this result is compared with (quotes: ``{quantity: value}``)."""
+        rows = self.meta()["rows"]
+        if self.table == "text":
+            return {r["quantity"]: r["value"] for r in rows if r["result"] == self.quote_group}
+        return rows
+
+    def save(self):
+        """Write ``<id>.json`` in data/computed (paper setting) or build/custom/; return its path."""
+        folder = output_dir("computed", self.paper_setting, {"id": self.id, **self.setting})
+        path = folder / f"{self.id}.json"
+        # The paper's setting is saved in one form (30 and 30.0, {} and {"m": 2.049} alike),
+        # so that every run of it writes the same bytes.
+        setting = self.defaults if self.paper_setting and self.defaults is not None else self.setting
+        body = {"id": self.id, "table": self.table, "setting": round_sig(setting),
+                "paper_setting": self.paper_setting, "rows": round_sig(self.rows)}
+        write_atomic(path, json.dumps(body, indent=1) + "\n")
+        return relative(path)

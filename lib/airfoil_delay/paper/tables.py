@@ -1,0 +1,129 @@
+"""Text rendering of tables in the paper's layout and precision.
+
+Rows are printed with every number at its printed precision (so notebook outputs
+are stable), and, in the paper's setting, each computed row is followed by the
+published one and the largest difference in units of the last printed digit.
+"""
+import math
+
+from .published import flatten, load_table, row_label
+from .regression import GRID_COLUMNS
+
+__all__ = ["render", "render_versus", "cell"]
+
+LABELS = {"lambda12_uncontrolled": "λ1,2 uncontrolled", "lambda34_uncontrolled": "λ3,4 uncontrolled",
+          "lambda12_controlled": "λ1,2 controlled", "lambda34_controlled": "λ3,4 controlled",
+          "tau_c": "τc (s)", "omega_c": "ωc (rad/s)", "criterion": "|Im λ - ω|/ω",
+          "re_minus": "Re λ(τ-)", "re_plus": "Re λ(τ+)", "Q_diag": "diag Q", "R_diag": "diag R",
+          "y_max": "y_max (Bryson)"}
+
+
+def cell(kind, value, decimals):
+    """One cell as the paper prints it: ``a ± bi``, ``[a b ; c d]``, ``diag(...)``."""
+    def num(x):
+        if x is None or (isinstance(x, float) and math.isinf(x)):
+            return "-"
+        return f"{x:.{decimals}f}" if isinstance(decimals, int) else str(x)
+
+    if kind == "pair":
+        return f"{num(value[0])} ± {num(abs(value[1]))}i"
+    if kind == "matrix":
+        return "[" + " ; ".join(" ".join(num(x) for x in r) for r in value) + "]"
+    if kind == "vector":
+        return "(" + ", ".join(num(x) for x in value) + ")"
+    if kind in ("scalar", "int"):
+        return num(value) if kind == "scalar" else str(int(value))
+    return str(value)
+
+
+def _decimals(spec, row, published_row):
+    d = spec.get("decimals", 0)
+    if d == "per row":
+        d = (published_row or row).get("decimals", 0)
+    return d
+
+
+def render(table, rows, compare=True, columns=None):
+    """The rows of ``table`` as text, with the published rows beside when ``compare``.
+
+    Parameters
+    ----------
+    table : str
+        Published table whose layout and precision are used.
+    rows : list of dict
+        Computed rows.
+    compare : bool
+        Print each published row under the computed one, with the largest
+        difference over the row in units of the last printed digit.
+    columns : list of str, optional
+        Columns to show (default: every number column of the table).
+    """
+    meta = load_table(table)
+    specs = meta["columns"]
+    published = {row_label(meta, r): r for r in meta["rows"]}
+    shown = columns or [c for c, s in specs.items() if s["kind"] not in ("index", "text")]
+    shown = [c for c in shown if any(c in r for r in rows)]
+    index = meta["row_key"]
+    lines = []
+    for row in rows:
+        label = row_label(meta, row)
+        pub = published.get(label) if compare else None
+        cells = [cell(specs[c]["kind"], row[c], _decimals(specs[c], row, pub)) for c in shown]
+        lines.append((label, "computed" if compare else "", cells))
+        if pub is not None:
+            pcells = [cell(specs[c]["kind"], pub[c], _decimals(specs[c], row, pub)) for c in shown]
+            mine = flatten(meta, [row])
+            # Grid-read columns are compared with a range (regression), not digit by digit.
+            worst = max((abs(mine[k][0] - v) * 10 ** d for k, (v, d) in flatten(meta, [pub]).items()
+                         if k in mine and not math.isinf(v)
+                         and k.rpartition(" | ")[2] not in GRID_COLUMNS), default=0.0)
+            grid = " (other columns)" if any(c in GRID_COLUMNS for c in shown) else ""
+            lines.append(("", f"paper     max |Δ| = {worst:.1f} of last digit{grid}", pcells))
+        elif compare:
+            lines.append(("", "paper     (no published row)", ["" for _ in shown]))
+    head = [", ".join(index) or "", "", [LABELS.get(c, c) for c in shown]]
+    widths = [max(len(x[2][i]) for x in lines + [head]) for i in range(len(shown))]
+    lw = max(len(x[0]) for x in lines + [head])
+
+    def fmt(label, cells, tag):
+        return (f"{label:<{lw}}  " + "  ".join(f"{c:<{w}}" for c, w in zip(cells, widths))
+                + (f"  {tag}" if tag else "")).rstrip()
+
+    out = [fmt(head[0], head[2], "")]
+    out += [fmt(label, cells, tag) for label, tag, cells in lines]
+    return "\n".join(out)
+
+
+def render_versus(table, rows, reference_rows, columns=("tau_c", "omega_c"),
+                  names=("hybrid", "exact")):
+    """Rows side by side with reference rows (same row keys) and their difference.
+
+    Numbers at the published table's precision; differences at two digits more.
+    Rows carrying ``gap`` (a hybrid prediction's relative distance to the exact
+    margin) get it as a last column, flagged where the prediction lies above the
+    exact margin (the unsafe side).
+    """
+    meta = load_table(table)
+    specs = meta["columns"]
+    ref = {row_label(meta, r): r for r in reference_rows}
+    gaps = all("gap" in r for r in rows)
+    head = ["row"]
+    for c in columns:
+        lab = LABELS.get(c, c)
+        head += [f"{lab} {names[0]}", f"{lab} {names[1]}", f"{names[0]} - {names[1]}"]
+    if gaps:
+        head += ["gap to exact", ""]
+    body = []
+    for r in rows:
+        label = row_label(meta, r)
+        line = [label]
+        for c in columns:
+            d = specs[c].get("decimals", 0)
+            a, b = r[c], ref[label][c]
+            line += [f"{a:.{d}f}", f"{b:.{d}f}", f"{a - b:+.{d + 2}f}"]
+        if gaps:
+            line += [f"{100 * r['gap']:+.3f} %", "ABOVE exact (unsafe)" if r["gap"] > 0 else ""]
+        body.append(line)
+    widths = [max(len(x[i]) for x in [head] + body) for i in range(len(head))]
+    return "\n".join("  ".join(f"{x:>{w}}" for x, w in zip(line, widths)).rstrip()
+                     for line in [head] + body)

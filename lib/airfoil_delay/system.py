@@ -1,0 +1,173 @@
+"""The delayed closed loop ``y' = A0 y + A1 y(t - tau)`` and its delay margin.
+
+:class:`DelaySystem` is the one place where a pair ``(A0, A1)`` is validated and
+where a plant ``(A, B)`` under delayed state feedback ``u = -G y(t - tau)`` becomes
+``A0 = A``, ``A1 = -B G`` (Eq. 9 with the control entering through ``B``).
+:class:`DelayMargin` is the one answer every delay-margin method gives or converts
+to: ``(tau_c, omega_c)`` and the method that found it. Neither assumes a size: a
+model with more states (aerodynamic lags, actuators) is handled alike.
+"""
+import dataclasses
+import math
+
+import numpy as np
+import scipy.linalg
+
+from ._validation import matrix, square_matrix
+
+__all__ = ["DelaySystem", "DelayMargin", "plant_and_gain", "uncontrollable_mode"]
+
+
+def plant_and_gain(A, B, G):
+    """Validated ``A`` (n x n), ``B`` (n x m) and ``G`` (m x n), real and finite."""
+    A = square_matrix("A", A)
+    n = A.shape[0]
+    B = matrix("B", B, (n, None))
+    G = matrix("G", G, (B.shape[1], n))
+    return A, B, G
+
+
+def uncontrollable_mode(A, B, unstable_only=False):
+    """A mode of ``A`` that ``B`` cannot move (PBH: rank [lambda I - A, B] < n), or None.
+
+    The test runs on the balanced system, each block scaled to unit norm, so that
+    its tolerance does not depend on the units of the state or of time (at high
+    speed the entries of A span twelve orders of magnitude). ``unstable_only``
+    tests the closed right half-plane only (stabilisability).
+
+    Examples
+    --------
+    >>> uncontrollable_mode([[1.0, 0.0], [0.0, -2.0]], [[1.0], [0.0]])
+    (-2+0j)
+    """
+    A = square_matrix("A", A)
+    n = A.shape[0]
+    B = matrix("B", B, (n, None))
+    _, (d, _) = scipy.linalg.matrix_balance(np.abs(A) + np.abs(B) @ np.ones((B.shape[1], n)),
+                                            permute=False, separate=True)
+    A, B = A * (d[None, :] / d[:, None]), B / d[:, None]
+    nB = max(np.linalg.norm(B, 2), np.finfo(float).tiny)  # B = 0 leaves [M, 0]: rank-deficient
+    for lam in np.linalg.eigvals(A):
+        if lam.real >= 0 or not unstable_only:
+            M = lam * np.eye(n) - A
+            s = np.linalg.svd(np.hstack([M / max(np.linalg.norm(M, 2), np.finfo(float).tiny), B / nB]),
+                              compute_uv=False)
+            if s[-1] <= 1e-10 * s[0]:
+                return complex(lam)
+    return None
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class DelaySystem:
+    """``y' = A0 y + A1 y(t - tau)``, validated once.
+
+    Unpacks as ``A0, A1 = system``, so that every function of the delay analysis
+    (``delay_margin_exact(*system)``, ``simulate(*system, tau, t_end)``) takes it.
+
+    Parameters
+    ----------
+    A0, A1 : (n, n) array_like
+        Real and finite, of the same size.
+    require_stable : bool, optional
+        Require ``A0 + A1`` Hurwitz (the delay-free loop stable), as every delay
+        margin does.
+
+    Raises
+    ------
+    ValueError
+        Naming the matrix at fault, or saying that ``A0 + A1`` is not Hurwitz.
+
+    Examples
+    --------
+    >>> s = DelaySystem.closed_loop([[0.0, 1.0], [0.0, 0.0]], [[0.0], [1.0]], [[1.0, 2.0]])
+    >>> s.n, s.A1.tolist()
+    (2, [[0.0, 0.0], [-1.0, -2.0]])
+    """
+
+    A0: np.ndarray
+    A1: np.ndarray
+    require_stable: dataclasses.InitVar[bool] = True
+
+    def __post_init__(self, require_stable):
+        A0 = square_matrix("A0", self.A0)
+        A1 = square_matrix("A1", self.A1, A0.shape[0])
+        if require_stable:
+            abscissa = np.linalg.eigvals(A0 + A1).real.max()
+            if abscissa >= 0:
+                raise ValueError("the delayed system must be stable at tau = 0 (A0 + A1 Hurwitz); "
+                                 f"its rightmost pole has real part {abscissa:.4g}")
+        object.__setattr__(self, "A0", A0)
+        object.__setattr__(self, "A1", A1)
+
+    @classmethod
+    def closed_loop(cls, A, B, G, require_stable=True):
+        """The plant ``x' = A x + B u`` under ``u = -G x(t - tau)``: ``A0 = A``, ``A1 = -B G``."""
+        A, B, G = plant_and_gain(A, B, G)
+        return cls(A, -B @ G, require_stable)
+
+    @property
+    def n(self):
+        """Number of states."""
+        return self.A0.shape[0]
+
+    def __iter__(self):
+        return iter((self.A0, self.A1))
+
+    def __repr__(self):
+        return f"DelaySystem(n={self.n})"
+
+
+class DelayMargin(tuple):
+    """The critical delay of a :class:`DelaySystem` and how it was found.
+
+    A tuple ``(tau_c, omega_c)`` (so ``tau_c, omega_c = margin`` and arrays of margins
+    work as before) that also names its ``method``.
+
+    Attributes
+    ----------
+    tau_c : float
+        Stable for ``0 <= tau < tau_c`` (s); ``inf`` when stable for every delay
+        (only ever returned with a certificate, see
+        :func:`airfoil_delay.delay.delay_margin_exact`).
+    omega_c : float
+        Frequency of the root on the imaginary axis at ``tau_c`` (rad/s); ``nan``
+        when ``tau_c`` is inf.
+    method : str
+        ``"pencil"`` (exact), ``"sweep"`` (frequency sweep), ``"hybrid order p"``.
+
+    Examples
+    --------
+    >>> m = DelayMargin(0.5, 2.0, "pencil")
+    >>> tau_c, omega_c = m
+    >>> m.method, tau_c, m.stable_for_all_delays
+    ('pencil', 0.5, False)
+    """
+
+    def __new__(cls, tau_c, omega_c, method):
+        self = super().__new__(cls, (float(tau_c), float(omega_c)))
+        self.method = str(method)
+        return self
+
+    def __getnewargs__(self):
+        return (self[0], self[1], self.method)
+
+    @property
+    def tau_c(self):
+        return self[0]
+
+    @property
+    def omega_c(self):
+        return self[1]
+
+    @property
+    def stable_for_all_delays(self):
+        """Whether no delay destabilises (``tau_c`` is inf)."""
+        return math.isinf(self[0])
+
+    def __repr__(self):
+        return f"DelayMargin(tau_c={self[0]!r}, omega_c={self[1]!r}, method={self.method!r})"
+
+    def __str__(self):
+        if self.stable_for_all_delays:
+            return f"stable for every delay ({self.method})"
+        return f"tau_c = {self[0]:.6g} s, omega_c = {self[1]:.6g} rad/s ({self.method})"
