@@ -13,7 +13,7 @@ help:
 	@echo "make figures          run every notebook headlessly: figures/, data/computed/"
 	@echo "make test             unit tests, regression of published numbers, nbval"
 	@echo "make bench            benchmarks (timings printed, never asserted)"
-	@echo "make errata           what the errata would change (write: python -m airfoil_delay.errata --write)"
+	@echo "make errata           what the errata would change (write: python -m airfoil_delay.paper.errata --write)"
 	@echo "make update-notebooks refresh the stored notebook outputs that nbval compares"
 	@echo "make clean            remove what make figures makes; distclean also .venv"
 
@@ -29,7 +29,7 @@ venv: $(STAMP)
 
 figures: $(STAMP)
 	MPLBACKEND=Agg $(BIN)/python tools/run_notebooks.py --out build/notebooks $(NOTEBOOKS)
-	$(BIN)/python -m airfoil_delay.regression
+	$(BIN)/python -m airfoil_delay.paper.regression
 
 update-notebooks: $(STAMP)
 	MPLBACKEND=Agg $(BIN)/python tools/run_notebooks.py --in-place $(NOTEBOOKS)
@@ -41,7 +41,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/run.py
 
 errata: $(STAMP)
-	$(BIN)/python -m airfoil_delay.errata
+	$(BIN)/python -m airfoil_delay.paper.errata
 
 clean:
 	rm -rf build figures/*.png data/computed/*.json data/computed/reproduction.md

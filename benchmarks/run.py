@@ -5,12 +5,11 @@ Each figure is the best of several repeats, so that a busy machine inflates it l
 import time
 
 import numpy as np
-
 from airfoil_delay import design_lqr, eigenvalues, flutter_speed, frequency_crossing
 from airfoil_delay.delay import delay_margin_exact, frequency_sweep
 from airfoil_delay.hybrid import critical_delay_hybrid
-from airfoil_delay.results import _hybrid_row, reproduce
-from airfoil_delay.studies import lqr_delay_system
+from airfoil_delay.paper import reproduce
+from airfoil_delay.paper.section4_1 import hybrid_row
 
 
 def best(func, repeat=5, number=1):
@@ -35,7 +34,7 @@ def main():
     rows.append(("one LQR design with pole association", best(lambda: design_lqr(30.0), number=5), ""))
     rows.append(("Tables 4 + 5 (36 speeds, LQR)",
                  best(lambda: reproduce("table5"), repeat=3), "the rows of both tables"))
-    A0, A1 = lqr_delay_system(30.0)
+    A0, A1 = design_lqr(30.0).system
     rows.append(("exact delay margin (Chen-Gu-Nett pencil + Newton), per case",
                  best(lambda: delay_margin_exact(A0, A1), number=20), "target <= 1 ms"))
     rows.append(("frequency sweep, 4001 frequencies, crossings refined",
@@ -44,7 +43,7 @@ def main():
                  best(lambda: critical_delay_hybrid(A0, A1), repeat=3), "target <= 100 ms"))
 
     def table6():
-        _hybrid_row.cache_clear()
+        hybrid_row.cache_clear()
         reproduce("table6")
 
     rows.append(("Table 6 (36 speeds: LQR design + hybrid)", best(table6, repeat=2),
@@ -73,7 +72,7 @@ def main():
                  best(table10, repeat=1), "target <= 30 s"))
 
     def fig13():
-        from airfoil_delay.studies import parametric_data
+        from airfoil_delay.paper.studies import parametric_data
         parametric_data()
 
     rows.append(("Fig. 13: 15,000 placements + exact delay margins", best(fig13, repeat=1),

@@ -7,11 +7,21 @@ argument (or the reason).
 import math
 import traceback
 
+import airfoil_delay as ad
 import numpy as np
 import pytest
-
-import airfoil_delay as ad
-from airfoil_delay import delay, hybrid, lqr, model, placement, simulation, spectrum, taylor, tracking
+from airfoil_delay import (
+    delay,
+    families,
+    hybrid,
+    lqr,
+    model,
+    placement,
+    simulation,
+    spectrum,
+    taylor,
+    tracking,
+)
 from airfoil_delay.parameters import AirfoilParameters
 
 D = ad.design_lqr(30.0)
@@ -106,7 +116,7 @@ def test_edge_cases_that_are_valid_stay_valid():
     """A delay shorter than the output step; poles given in another order."""
     s = simulation.simulate(A0, A1, 0.0005, 0.5, dt=0.01)
     assert np.all(np.isfinite(s.y)) and s.y.shape == (51, 4)
-    fam = placement.placement_families(A, B, POLES[[2, 3, 0, 1]], n_starts=6)
+    fam = families.placement_families(A, B, POLES[[2, 3, 0, 1]], n_starts=6)
     assert fam.omega_0 == pytest.approx(abs(POLES[0].imag))
     assert placement.paper_poles(A).shape == (4,)
     big = np.block([[A, np.zeros((4, 2))], [np.zeros((2, 4)), -np.eye(2)]])

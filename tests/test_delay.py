@@ -4,14 +4,18 @@ import math
 import numpy as np
 import pytest
 import scipy.linalg
-
 from airfoil_delay import design_lqr, join_gain, state_space, system_matrices
 from airfoil_delay.delay import delay_margin_exact, frequency_sweep, frontier
 from airfoil_delay.hybrid import critical_delay_hybrid, grid_ranges
-from airfoil_delay.published import load_table
+from airfoil_delay.paper.published import load_table
 from airfoil_delay.spectrum import dde_roots, track_dde_roots
-from airfoil_delay.taylor import (paper_pencil, taylor_coefficients, taylor_critical_delay,
-                                  taylor_eigenvalues, track_primary)
+from airfoil_delay.taylor import (
+    paper_pencil,
+    taylor_coefficients,
+    taylor_critical_delay,
+    taylor_eigenvalues,
+    track_primary,
+)
 from airfoil_delay.tracking import match_to
 
 

@@ -1,11 +1,11 @@
 """The errata are written only on request, and the request says what changes."""
 import json
 
+import airfoil_delay.paper.errata as errata_mod
+import airfoil_delay.paper.regression as regression
 import pytest
-
-import airfoil_delay.errata as errata_mod
-import airfoil_delay.regression as regression
-from airfoil_delay.errata import UNREVIEWED, apply, owner, plan
+from airfoil_delay.paper import owner
+from airfoil_delay.paper.errata import UNREVIEWED, apply, plan
 
 
 @pytest.fixture

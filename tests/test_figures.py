@@ -1,7 +1,6 @@
 """Figures: a fingerprint of what they plot, so that a changed figure fails nbval."""
 import numpy as np
-
-from airfoil_delay import figures
+from airfoil_delay.paper import figures
 
 
 def _figure(y):

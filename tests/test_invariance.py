@@ -3,10 +3,9 @@ import math
 
 import numpy as np
 import pytest
-
 from airfoil_delay import design_lqr, join_gain, state_space
 from airfoil_delay.delay import delay_margin_exact, frequency_sweep
-from airfoil_delay.published import load_table
+from airfoil_delay.paper.published import load_table
 
 
 def _paper_systems():

@@ -2,10 +2,19 @@ import math
 
 import numpy as np
 import pytest
-
-from airfoil_delay import (LQR_CASES, LQRWeighting, associate_poles, bryson, closed_loop_poles,
-                           design_lqr, join_gain, lqr_gain, split_gain, state_space)
-from airfoil_delay import reference
+from airfoil_delay import (
+    LQR_CASES,
+    LQRWeighting,
+    associate_poles,
+    bryson,
+    closed_loop_poles,
+    design_lqr,
+    join_gain,
+    lqr_gain,
+    reference,
+    split_gain,
+    state_space,
+)
 
 
 def test_bryson_rule():

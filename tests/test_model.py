@@ -2,11 +2,19 @@ import math
 
 import numpy as np
 import pytest
-
-from airfoil_delay import (AirfoilParameters, aerodynamic_matrices, divergence_speed, eigenvalues,
-                           flutter_speed, frequency_crossing, mode_branches, state_space,
-                           structural_matrices, system_matrices)
-from airfoil_delay import reference
+from airfoil_delay import (
+    AirfoilParameters,
+    aerodynamic_matrices,
+    divergence_speed,
+    eigenvalues,
+    flutter_speed,
+    frequency_crossing,
+    mode_branches,
+    reference,
+    state_space,
+    structural_matrices,
+    system_matrices,
+)
 
 P = AirfoilParameters()
 PI_RHO = math.pi * 1.225  # pi rho_a s_p, s_p = 1

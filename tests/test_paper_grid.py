@@ -3,9 +3,8 @@ import math
 
 import numpy as np
 import pytest
-
-from airfoil_delay.input_rounding import HALF_UNITS, fit_inputs
-from airfoil_delay.paper_grid import PAPER_D_OMEGA, STEP_SPREAD, explain_row, implied_steps
+from airfoil_delay.paper.grid import PAPER_D_OMEGA, STEP_SPREAD, explain_row, implied_steps
+from airfoil_delay.paper.rounding import HALF_UNITS, fit_inputs
 
 
 def _robust(x):

@@ -1,23 +1,25 @@
 """Project layout: paths found from anywhere; notebooks well-formed and in paper order."""
+import ast
 import json
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
-
-from airfoil_delay.paths import output_dir, project_root
-from airfoil_delay.regression import RESULT_TITLES
+from airfoil_delay.paper import items
+from airfoil_delay.paper.paths import output_dir, project_root
 
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9]*.ipynb"))
 
 
 def test_root_found_from_any_working_directory(tmp_path):
-    code = "from airfoil_delay.paths import project_root; print(project_root())"
+    code = "from airfoil_delay.paper.paths import project_root; print(project_root())"
     for cwd in (ROOT, ROOT / "notebooks", tmp_path):
         out = subprocess.run([sys.executable, "-c", code], cwd=cwd, capture_output=True, text=True,
                              env={**os.environ, "AIRFOIL_DELAY_ROOT": ""}, check=True)
@@ -40,17 +42,40 @@ def _cells(nb):
     return json.loads(nb.read_text(encoding="utf-8"))["cells"]
 
 
-def test_notebooks_in_paper_order():
-    """One notebook per result in paper order, then supplements numbered after them."""
-    order = list(RESULT_TITLES)
-    for nb in NOTEBOOKS:
-        m = re.match(r"(\d\d)_(fig|table)(\d\d)_", nb.name)
-        if m is None:
-            number = int(re.match(r"(\d\d)_(supplement|extension)_", nb.name).group(1))
-            assert number > len(order), nb.name
-            continue
-        number, kind, k = m.groups()
-        assert order.index(f"{kind}{int(k)}") + 1 == int(number), nb.name
+def _parameters(nb):
+    """``{name: value}`` of the notebook's parameters cell, in its order."""
+    cell = next(c for c in _cells(nb) if "parameters" in c.get("metadata", {}).get("tags", []))
+    out = {}
+    for node in ast.parse("".join(cell["source"])).body:
+        assert isinstance(node, ast.Assign) and len(node.targets) == 1, "one literal per line"
+        out[node.targets[0].id] = ast.literal_eval(node.value)
+    return out
+
+
+def test_every_notebook_is_an_item_and_every_item_a_notebook():
+    """The registry is the list: one notebook per item, named by its number, in paper order."""
+    assert sorted(i.notebook for i in items()) == [nb.name for nb in NOTEBOOKS]
+    paper = items("paper")
+    assert len(paper) == 22 and [i.number for i in paper] == list(range(1, 23))
+    assert {i.id for i in paper} == {f"fig{k}" for k in range(2, 14)} | {f"table{k}" for k in range(2, 12)}
+    assert all(i.number >= 30 for i in items("extension")) and items("extension")
+    assert all(22 < i.number < 30 for i in items("supplement"))
+
+
+@pytest.mark.parametrize("it", items(), ids=lambda i: i.id)
+def test_notebook_declares_its_item(it):
+    """Heading = the item's title; parameters cell = the item's paper setting (names, order,
+    values and types); the cell after it runs the item by id."""
+    nb = ROOT / "notebooks" / it.notebook
+    cells = _cells(nb)
+    assert "".join(cells[0]["source"]).splitlines()[0] == f"# {it.title}"
+    params = _parameters(nb)
+    assert list(params) == list(it.setting)
+    for k, v in params.items():
+        assert type(v) is type(it.setting[k]) and v == it.setting[k], k
+    tagged = next(c for c in cells if "parameters" in c.get("metadata", {}).get("tags", []))
+    after = "".join(cells[cells.index(tagged) + 1]["source"])
+    assert f'paper.run("{it.id}", **paper.parameters(globals()))' in after
 
 
 @pytest.mark.parametrize("nb", NOTEBOOKS, ids=lambda p: p.name)
@@ -62,31 +87,32 @@ def test_notebook_structure(nb):
     assert re.match(r"# ((Fig\.|Table) \d+|Supplement|Extension) — ", "".join(cells[0]["source"]))
     tagged = [c for c in cells if "parameters" in c.get("metadata", {}).get("tags", [])]
     assert len(tagged) == 1, "exactly one papermill 'parameters' cell"
-    after = cells[cells.index(tagged[0]) + 1]
-    assert f'run_setting("{nb.name}", globals())' in "".join(after["source"]), \
-        "the cell after the parameters checks them with run_setting, naming this notebook"
     code = [c for c in cells if c["cell_type"] == "code"]
     assert all(c.get("outputs") for c in code[1:]), "stored outputs for nbval"
     text = json.dumps([c.get("outputs") for c in code])
     for p in {str(ROOT), str(Path.home()), sys.prefix}:
         assert p + "/" not in text, f"machine path {p} in outputs"
     assert not any(o.get("output_type") == "error" for c in code for o in c["outputs"])
-    source = "".join("".join(c["source"]) for c in code).replace(f'run_setting("{nb.name}"', "")
+    source = "".join("".join(c["source"]) for c in code)
     assert "import " in source and ".ipynb" not in source and "%run" not in source
     assert "papermill" not in meta, "stored notebooks carry no papermill run metadata"
+    for c in code[2:]:  # no logic in notebooks: no definitions, loops or conditions
+        tree = ast.parse("".join(c["source"]))
+        assert not any(isinstance(n, (ast.FunctionDef, ast.ClassDef, ast.For, ast.While))
+                       for n in ast.walk(tree)), "".join(c["source"])
 
 
 def test_readme_status_table_covers_every_result():
     readme = (ROOT / "README.md").read_text(encoding="utf-8")
     rows = [line for line in readme.splitlines() if re.match(r"\| \d+ \| (Fig\.|Table) ", line)]
-    assert len(rows) == len(RESULT_TITLES) == 22
+    paper = items("paper")
+    assert len(rows) == len(paper)
     linked = set(re.findall(r"\(notebooks/([^)]+\.ipynb)\)", readme))
     assert linked == {nb.name for nb in NOTEBOOKS}, "README links exactly the notebooks that exist"
-    for row, result in zip(rows, RESULT_TITLES):
-        kind, k = re.match(r"(fig|table)(\d+)", result).groups()
-        assert f"{'Fig.' if kind == 'fig' else 'Table'} {k} " in row, (row, result)
-        has_nb = any(re.match(rf"\d\d_{kind}{int(k):02d}_", nb.name) for nb in NOTEBOOKS)
-        assert ("reproduced" in row or "inputs:" in row) == has_nb, row
+    for row, it in zip(rows, paper):
+        assert row.startswith(f"| {it.number} | {it.title.split(' — ')[0]} "), (row, it.id)
+        assert f"(notebooks/{it.notebook})" in row, (row, it.id)
+        assert "reproduced" in row or "inputs:" in row, row
 
 
 def test_papermill_rerun_with_other_parameters(tmp_path):
@@ -101,7 +127,7 @@ def test_papermill_rerun_with_other_parameters(tmp_path):
                     "-p", "V", "40", "-p", "weighting", "4"],
                    check=True, capture_output=True, text=True)
     text = out.read_text(encoding="utf-8")
-    assert "differs from the paper's" in text and "build/custom/" in text
+    assert "Not the paper's setting" in text and "build/custom/" in text
     after = {p.name: p.stat().st_mtime_ns for p in (ROOT / "data" / "computed").glob("*.json")}
     assert before == after
 
@@ -149,8 +175,6 @@ def test_a_figure_parameter_off_the_paper_leaves_the_paper_figure_alone(tmp_path
 
 
 def test_an_interrupted_run_stops_and_leaves_the_stored_notebook_whole(tmp_path, scratch_root):
-    import signal
-    import time
     nb = tmp_path / "22_fig13_parametric_study.ipynb"
     shutil.copy(ROOT / "notebooks" / nb.name, nb)
     before = nb.read_bytes()
@@ -164,3 +188,13 @@ def test_an_interrupted_run_stops_and_leaves_the_stored_notebook_whole(tmp_path,
     assert nb.read_bytes() == before
     assert not list(tmp_path.glob(".*.running.ipynb"))
     assert (scratch_root / "data" / "computed" / ".incomplete").exists()
+
+
+def test_readme_library_example_runs():
+    """The README's Python example is run as written (its claims in comments are checked too)."""
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    code = re.search(r"```python\n(.*?)```", readme, re.S).group(1)
+    namespace = {}
+    exec(compile(code, "README.md", "exec"), namespace)  # noqa: S102 - our own README
+    assert namespace["margin"].method == "pencil" and round(namespace["tau_c"], 6) == 0.027970
+    assert namespace["p"].margin().method == "hybrid order 6" and not namespace["run"].paper

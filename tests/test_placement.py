@@ -1,12 +1,19 @@
 """Robust pole placement (KNV method 0), Eq. (16), perturbations and Eq. (28)."""
 import numpy as np
 import pytest
-from scipy.signal import place_poles
-
 from airfoil_delay import state_space
-from airfoil_delay.placement import (correlation, correlation_matrix, eigenvector_condition,
-                                     paper_poles, perturbed_poles, place_knv0, placement_families,
-                                     robust_place)
+from airfoil_delay.families import family_agreement, placement_families
+from airfoil_delay.placement import (
+    block_correlation,
+    correlation,
+    correlation_matrix,
+    eigenvector_condition,
+    paper_poles,
+    perturbed_poles,
+    place_knv0,
+    robust_place,
+)
+from scipy.signal import place_poles
 
 
 def random_system(n=5, m=2, seed=3):
@@ -106,7 +113,6 @@ def test_real_poles_match_scipy_knv0_on_the_literature_example():
 
 
 def test_block_correlation_and_family_agreement():
-    from airfoil_delay.placement import block_correlation, family_agreement
     R = np.array([[1.0, 0.9, 0.5], [0.9, 1.0, 0.4], [0.5, 0.4, 1.0]])
     assert block_correlation(R, [1, 1, -1]) == (0.9, 0.5)
     A, B = state_space(30.0)

@@ -3,9 +3,8 @@ import json
 import math
 
 import pytest
-
-from airfoil_delay.paths import published_dir
-from airfoil_delay.published import flatten, load_table, published_numbers, table_ids
+from airfoil_delay.paper.paths import published_dir
+from airfoil_delay.paper.published import flatten, load_table, published_numbers, table_ids
 
 ROWS = {"table1": 1, "table2": 1, "table3": 4, "table4": 36, "table5": 36, "table6": 36,
         "table7": 4, "table8": 2, "table9": 8, "table10": 22, "table11": 22}

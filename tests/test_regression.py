@@ -7,12 +7,22 @@ import math
 
 import numpy as np
 import pytest
-
-from airfoil_delay.errata import UNREVIEWED, owner
-from airfoil_delay.published import flatten, load_table, published_numbers, table_ids
-from airfoil_delay.regression import (CLASSES, FAILING, GRID_COLUMNS, compare_rows, count_classes,
-                                      format_checks, load_errata, tolerance)
-from airfoil_delay.results import ISSUE_OF, RESULTS, SAME_QUANTITY_REFERENCE, reproduce
+from airfoil_delay import DelaySystem, delay_margin_exact, paper_poles, state_space
+from airfoil_delay.paper import RESULTS, owner, reproduce
+from airfoil_delay.paper.errata import UNREVIEWED
+from airfoil_delay.paper.published import flatten, load_table, published_numbers, table_ids
+from airfoil_delay.paper.regression import (
+    CLASSES,
+    FAILING,
+    GRID_COLUMNS,
+    compare_rows,
+    count_classes,
+    format_checks,
+    load_errata,
+    report,
+    tolerance,
+)
+from airfoil_delay.paper.section4_3 import family_members
 
 ERRATA = load_errata()
 
@@ -31,7 +41,7 @@ def test_published_numbers_match_or_are_errata(result):
 
 def test_library_agrees_with_the_independent_reference(result):
     """The 'exact' values of the errata come from here: both methods agree to 1e-9."""
-    if result.id not in SAME_QUANTITY_REFERENCE:
+    if not result.same_quantity_reference:
         pytest.skip("its reference rows hold the true delay margin, not the same quantity")
     meta = load_table(result.table)
     ref = reproduce(result.id, reference=True)
@@ -64,14 +74,13 @@ def test_each_erratum_is_consistent(key):
     # ... and the exact value is today's independent reference value.
     ref = flatten(load_table(table), reproduce(result_id, reference=True).rows)
     assert ref[number][0] == pytest.approx(e["exact"], abs=tolerance(num.decimals + 4))
-    if result_id in SAME_QUANTITY_REFERENCE:  # an exact value of the same quantity
+    if RESULTS[result_id][1].same_quantity_reference:  # an exact value of the same quantity
         assert abs(e["exact"] - num.value) > tolerance(num.decimals)
 
 
-def test_every_published_table_is_reproduced_or_scheduled():
-    compared = {t for t, _ in RESULTS.values()}
-    for t in table_ids():
-        assert t in compared or t in ISSUE_OF, t
+def test_every_published_table_is_reproduced():
+    compared = {spec.table for _, spec in RESULTS.values()}
+    assert set(table_ids()) <= compared, set(table_ids()) - compared
 
 
 def _synthetic(published, computed, errata):
@@ -188,7 +197,6 @@ def test_paper_reading_gives_table_3_and_the_order_of_table_6():
 def test_report_counts_every_published_table():
     """Built from data/computed/: fails when a saved result is missing (after make clean,
     or an interrupted make figures), never passes on absent files."""
-    from airfoil_delay.regression import report
     text = report()
     for t in table_ids():
         assert f"| {load_table(t)['title']} |" in text
@@ -209,12 +217,11 @@ def test_a_printed_gain_is_checked_against_its_own_family():
 
 def test_families_by_correlation_are_families_by_delta_omega():
     """Fig. 8's grouping (r_ab) is Sec. 4.3.1's definition (sign of Delta omega_c)."""
-    from airfoil_delay import delay_margin_exact, paper_poles, state_space
-    from airfoil_delay.results import family_members
     A, B = state_space(30.0)
     omega_0 = abs(paper_poles(A)[0].imag)
     gains, family = family_members(30.0, n=60, seed=3)
-    by_sign = [1 if delay_margin_exact(A, -B @ G)[1] > omega_0 else -1 for G in gains]
+    by_sign = [1 if delay_margin_exact(*DelaySystem.closed_loop(A, B, G)).omega_c > omega_0 else -1
+               for G in gains]
     assert set(family) == {1, -1} and list(family) == by_sign
 
 

@@ -2,9 +2,8 @@ import json
 import shutil
 
 import pytest
-
-from airfoil_delay.paths import absolute, project_root
-from airfoil_delay.results import reproduce
+from airfoil_delay.paper import reproduce
+from airfoil_delay.paper.paths import absolute, project_root
 
 
 def test_paper_setting_detection():
@@ -37,7 +36,7 @@ def test_saved_rows_are_stable_and_relative(tmp_path, monkeypatch):
 
 
 def test_bad_requests():
-    with pytest.raises(ValueError, match="not reproduced yet; available: table1"):
+    with pytest.raises(ValueError, match="no result 'fig99'; the results are table1"):
         reproduce("fig99")
     with pytest.raises(ValueError, match="takes"):
         reproduce("table2", speed=30)

@@ -1,13 +1,13 @@
 """Time integration of the delayed system and measurement of its response (Figs. 4, 11)."""
 import numpy as np
 import pytest
-from scipy.linalg import expm
-
+from airfoil_delay import DelaySystem, design_lqr, join_gain, state_space
 from airfoil_delay.delay import delay_margin_exact
-from airfoil_delay.published import load_table
+from airfoil_delay.paper.published import load_table
+from airfoil_delay.paper.studies import response_data
 from airfoil_delay.simulation import default_y0, measure_oscillation, simulate
 from airfoil_delay.spectrum import dde_roots
-from airfoil_delay.studies import lqr_delay_system, placement_delay_system, response_data
+from scipy.linalg import expm
 
 
 def test_exact_solution_of_the_method_of_steps():
@@ -27,13 +27,13 @@ def test_history_function():
 
 
 def test_zero_delay_is_the_controlled_ode():
-    A0, A1 = lqr_delay_system(30.0)
+    A0, A1 = design_lqr(30.0).system
     s = simulate(A0, A1, 0.0, 0.5, dt=0.05)
     np.testing.assert_allclose(s.y[-1], expm((A0 + A1) * 0.5) @ default_y0(4), atol=1e-15)
 
 
 def test_error_against_a_run_at_ten_times_finer_tolerance():
-    A0, A1 = lqr_delay_system(30.0)
+    A0, A1 = design_lqr(30.0).system
     tau = 0.99 * delay_margin_exact(A0, A1)[0]
     coarse = simulate(A0, A1, tau, 2.0)
     fine = simulate(A0, A1, tau, 2.0, rtol=1e-11, atol=1e-15)
@@ -44,10 +44,10 @@ def test_error_against_a_run_at_ten_times_finer_tolerance():
 @pytest.mark.parametrize("system", ["lqr", "30+", "30-"])
 def test_measured_response_matches_the_rightmost_root(system):
     if system == "lqr":
-        A0, A1 = lqr_delay_system(30.0)
+        A0, A1 = design_lqr(30.0).system
     else:
         row = {r["case"]: r for r in load_table("table8")["rows"]}[system]
-        A0, A1 = placement_delay_system(30.0, row["f"], row["g"])
+        A0, A1 = DelaySystem.closed_loop(*state_space(30.0), join_gain(row["f"], row["g"]))
     data = response_data(A0, A1, chi=0.01, t_end=2.0, order=6)
     for meas, root in ((data.measured_below, data.root_below), (data.measured_above, data.root_above)):
         assert abs(meas.omega - root.imag) / root.imag < 5e-3
@@ -65,7 +65,7 @@ def test_measure_oscillation_on_a_known_signal():
 
 
 def test_simulate_bad_input():
-    A0, A1 = lqr_delay_system(30.0)
+    A0, A1 = design_lqr(30.0).system
     with pytest.raises(ValueError, match="tau must be >= 0"):
         simulate(A0, A1, -0.01, 1.0)
     with pytest.raises(ValueError, match="t_end must be > 0"):
@@ -81,6 +81,6 @@ def test_simulate_bad_input():
 
 
 def test_rightmost_root_sign_brackets_tau_c():
-    A0, A1 = lqr_delay_system(30.0)
+    A0, A1 = design_lqr(30.0).system
     tau = delay_margin_exact(A0, A1)[0]
     assert dde_roots(A0, A1, 0.99 * tau)[0].real < 0 < dde_roots(A0, A1, 1.01 * tau)[0].real

@@ -1,5 +1,4 @@
 import numpy as np
-
 from airfoil_delay import eigenvalues, track_eigenvalues
 from airfoil_delay.tracking import match_to
 

@@ -23,7 +23,7 @@ from pathlib import Path
 import nbformat
 import papermill as pm
 
-from airfoil_delay.paths import computed_dir
+from airfoil_delay.paper.paths import computed_dir
 
 KERNEL = "airfoil-delay"
 

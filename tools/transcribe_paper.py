@@ -346,7 +346,7 @@ def main(text_path):
          "decimals": {"kind": "text"}, "unit": {"kind": "text"}, "result": {"kind": "text"},
          "section": {"kind": "text"}, "approximate": {"kind": "text"}, "quote": {"kind": "text"}},
         q, notes="'approximate' marks numbers the text gives as approximate (~); they are "
-                 "compared at their printed precision unless airfoil_delay.regression.TEXT_RULES "
+                 "compared at their printed precision unless airfoil_delay.paper.regression.TEXT_RULES "
                  "states a tolerance. Signs are +1 / -1 with 0 decimals."))
 
 

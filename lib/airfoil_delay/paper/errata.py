@@ -25,8 +25,8 @@ import sys
 from .grid import explain_row
 from .paths import errata_path, relative, write_atomic
 from .published import flatten, load_table
-from .regression import GRID_COLUMNS, load_errata, tolerance
 from .registry import RESULTS, owner, reproduce
+from .regression import GRID_COLUMNS, load_errata, tolerance
 
 __all__ = ["Plan", "plan", "apply", "UNREVIEWED"]
 

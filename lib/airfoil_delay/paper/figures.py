@@ -8,9 +8,9 @@ import hashlib
 import os
 
 import matplotlib
+import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
-import numpy as np
 
 from .paths import absolute, output_dir, relative
 

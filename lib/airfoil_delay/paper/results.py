@@ -13,10 +13,10 @@ import math
 
 import numpy as np
 
+from ..families import family_agreement
 from ..hybrid import critical_delay_hybrid, grid_ranges
 from ..lqr import join_gain
 from ..model import state_space
-from ..families import family_agreement
 from ..parameters import AirfoilParameters
 from .grid import STEP_SPREAD
 from .paths import output_dir, relative, write_atomic

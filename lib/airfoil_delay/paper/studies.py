@@ -8,9 +8,9 @@ import math
 
 import numpy as np
 
+from .._progress import progress
 from ..delay import delay_margin_exact, frontier
 from ..hybrid import critical_delay_hybrid
-from .._progress import progress
 from ..lqr import design_lqr
 from ..model import state_space
 from ..placement import paper_poles, perturbed_poles, place_knv0

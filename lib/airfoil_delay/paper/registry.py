@@ -1,0 +1,126 @@
+"""The one registry of the paper's items, and how to run one.
+
+Every figure, table, supplement and extension is declared once, in the module of
+its section (:mod:`~airfoil_delay.paper.section2`, ``section4_1``, ``section4_2``,
+``section4_3``, :mod:`~airfoil_delay.paper.supplements`,
+:mod:`~airfoil_delay.paper.extensions`); this module gathers them in notebook order.
+Tests, the report and the README take the list of items from here.
+"""
+from . import extensions, section2, section4_1, section4_2, section4_3, supplements
+from .items import Run
+from .published import load_table
+from .results import same_setting
+
+__all__ = ["ITEMS", "RESULTS", "item", "items", "run", "parameters", "reproduce", "owner"]
+
+#: Every item, by id, in notebook order.
+ITEMS = {i.id: i for i in sorted([*section2.ITEMS, *section4_1.ITEMS, *section4_2.ITEMS,
+                                  *section4_3.ITEMS, *supplements.ITEMS, *extensions.ITEMS],
+                                 key=lambda i: i.number)}
+
+#: Every set of published rows, by result id: ``{result id: (Item, Rows)}``.
+RESULTS = {rid: (i, spec) for i in ITEMS.values() for rid, spec in i.results.items()}
+
+
+def _check_registry():
+    numbers = [i.number for i in ITEMS.values()]
+    if len(set(numbers)) != len(numbers):
+        raise ValueError("two items share a notebook number")
+    ids = [rid for i in ITEMS.values() for rid in i.results]
+    if len(set(ids)) != len(ids):
+        raise ValueError("two items give the same result id")
+
+
+_check_registry()
+
+
+def items(kind=None):
+    """The items in notebook order; ``kind`` selects ``"paper"`` (figures and tables),
+    or one of :data:`~airfoil_delay.paper.items.KINDS`."""
+    if kind is None:
+        return list(ITEMS.values())
+    if kind == "paper":
+        return [i for i in ITEMS.values() if i.paper]
+    return [i for i in ITEMS.values() if i.kind == kind]
+
+
+def item(item_id):
+    """The :class:`Item` of ``item_id`` (``"fig3"``, ``"table6"``, ...)."""
+    if item_id not in ITEMS:
+        raise ValueError(f"no item {item_id!r}; the items are {', '.join(ITEMS)}")
+    return ITEMS[item_id]
+
+
+_LITERAL = (bool, int, float, str, list, tuple, dict, type(None))
+
+
+def parameters(namespace):
+    """The parameters a notebook holds: the literal values bound in ``namespace``
+    (its ``globals()``: the parameters cell and what papermill injected), for
+    :func:`run`, which refuses any that the item does not take."""
+    return {k: v for k, v in namespace.items()
+            if not k.startswith("_") and k not in ("In", "Out") and isinstance(v, _LITERAL)}
+
+
+def run(item_id, **setting):
+    """A :class:`Run` of one item; parameters not given take the paper's values.
+
+    Parameters
+    ----------
+    item_id : str
+        An id of :data:`ITEMS`.
+    **setting
+        The item's parameters (those of its notebook's parameters cell); an unknown
+        one is an error (papermill itself only warns about a misspelt ``-p``).
+
+    Returns
+    -------
+    Run
+        It knows whether its setting is the paper's (:func:`same_setting`: numbers
+        numerically, an airfoil resolved), computes its data once, and gives its
+        rows (:meth:`Run.result`), figures (:meth:`Run.figure`) and texts.
+
+    Examples
+    --------
+    >>> r = run("table2", V=30)
+    >>> r.paper, r.result().rows[0]["f"][0]
+    (True, [16.910..., 7.943...])
+    >>> run("table2", V=31.0).paper
+    False
+    """
+    it = item(item_id)
+    unknown = sorted(set(setting) - set(it.setting))
+    if unknown:
+        raise ValueError(f"unknown parameter{'s' if len(unknown) > 1 else ''} {', '.join(unknown)}: "
+                         f"{it.notebook} takes {', '.join(it.setting)}")
+    values = {**it.setting, **setting}
+    return Run(it, values, same_setting(values, it.setting))
+
+
+def reproduce(result_id, reference=False, **setting):
+    """The rows of one published table: ``result_id`` with the arguments of its rows'
+    function (e.g. ``speeds``); the others take the paper's values.
+
+    Returns
+    -------
+    Result
+
+    Examples
+    --------
+    >>> reproduce("table2").paper_setting, reproduce("table2", V=31).paper_setting
+    (True, False)
+    """
+    if result_id not in RESULTS:
+        raise ValueError(f"no result {result_id!r}; the results are {', '.join(RESULTS)}")
+    it, _ = RESULTS[result_id]
+    return Run(it, dict(it.setting), True).result(result_id, reference=reference, **setting)
+
+
+def owner(table, key):
+    """The result id whose rows give the published number ``key`` of ``table``."""
+    if table == "text":
+        quantity = key.split(" | ")[0]
+        group = next(r["result"] for r in load_table("text")["rows"] if r["quantity"] == quantity)
+        return next(rid for rid, (_, spec) in RESULTS.items() if spec.quote_group == group)
+    return next(rid for rid, (_, spec) in RESULTS.items() if spec.table == table)
+

@@ -1,0 +1,107 @@
+"""The design rules of the package: one direction of dependencies, no cycles, imports at
+module top, and one registry the paper layer is described by."""
+import ast
+import inspect
+from pathlib import Path
+
+import pytest
+
+import airfoil_delay
+from airfoil_delay.paper import RESULTS, items, registry
+from airfoil_delay.paper.results import same_setting
+
+PACKAGE = Path(airfoil_delay.__file__).parent
+
+
+def _module(path):
+    rel = path.relative_to(PACKAGE.parent).with_suffix("")
+    parts = list(rel.parts)
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def _imports(path):
+    """``(module imported, inside a function)`` for every import of ``path`` within the package."""
+    name = _module(path)
+    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    nested = {id(n) for f in ast.walk(tree) if isinstance(f, (ast.FunctionDef, ast.AsyncFunctionDef))
+              for n in ast.walk(f) if n is not f}
+    out = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and node.level:
+            base = package.split(".")
+            base = base[:len(base) - node.level + 1]
+            target = ".".join(base + ([node.module] if node.module else []))
+            names = [target] if node.module else [f"{target}.{a.name}" for a in node.names]
+            out += [(t, id(node) in nested) for t in names]
+        elif isinstance(node, (ast.Import, ast.ImportFrom)):
+            mods = [a.name for a in node.names] if isinstance(node, ast.Import) else [node.module]
+            out += [(m, id(node) in nested) for m in mods if m.startswith("airfoil_delay")]
+    return out
+
+
+MODULES = {_module(p): p for p in PACKAGE.rglob("*.py")}
+
+
+def _graph():
+    graph = {}
+    for name, path in MODULES.items():
+        deps = set()
+        for target, _ in _imports(path):
+            while target and target not in MODULES:  # `from . import x` names a module or an attribute
+                target = target.rpartition(".")[0]
+            if target and target != name:
+                deps.add(target)
+        graph[name] = deps
+    return graph
+
+
+def test_no_import_cycle():
+    graph, state, stack = _graph(), {}, []
+
+    def visit(m):
+        state[m] = "open"
+        stack.append(m)
+        for d in graph[m]:
+            if d.startswith(m + ".") or m.startswith(d + ".") and d == "airfoil_delay":
+                continue  # a package and its own __init__
+            if state.get(d) == "open":
+                pytest.fail("import cycle: " + " -> ".join(stack[stack.index(d):] + [d]))
+            if d not in state:
+                visit(d)
+        stack.pop()
+        state[m] = "done"
+
+    for m in graph:
+        if m not in state:
+            visit(m)
+
+
+def test_the_core_never_imports_the_paper_layer():
+    for name, path in MODULES.items():
+        if not name.startswith("airfoil_delay.paper"):
+            bad = [t for t, _ in _imports(path) if t.startswith("airfoil_delay.paper")]
+            assert not bad, f"{name} imports {bad}"
+
+
+def test_imports_at_module_top():
+    inner = {name: [t for t, nested in _imports(path) if nested] for name, path in MODULES.items()}
+    assert not any(inner.values()), {k: v for k, v in inner.items() if v}
+
+
+def test_the_registry_lists_the_paper_and_its_results():
+    paper = items("paper")
+    assert len(paper) == 22
+    # every published table is compared by exactly the rows of one item
+    tables = {spec.table for _, spec in RESULTS.values()}
+    assert {"table1", "table2", "table3", "table4", "table5", "table6", "table7", "table8",
+            "table9", "table10", "table11", "text"} == tables
+    assert list(registry.ITEMS) == [i.id for i in sorted(items(), key=lambda i: i.number)]
+
+
+@pytest.mark.parametrize("result_id", sorted(RESULTS))
+def test_rows_take_the_item_setting_as_their_defaults(result_id):
+    """The paper's setting is declared once (in the item); the rows' function defaults agree."""
+    it, spec = RESULTS[result_id]
+    assert same_setting(spec.arguments(it.setting), spec.defaults())
+    assert "reference" in inspect.signature(spec.func).parameters
