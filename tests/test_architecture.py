@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 import airfoil_delay
-from airfoil_delay.paper import RESULTS, items, registry
+from airfoil_delay.paper import RESULTS, items, registry, reproduce
 from airfoil_delay.paper.results import same_setting
 
 PACKAGE = Path(airfoil_delay.__file__).parent
@@ -104,4 +104,16 @@ def test_rows_take_the_item_setting_as_their_defaults(result_id):
     """The paper's setting is declared once (in the item); the rows' function defaults agree."""
     it, spec = RESULTS[result_id]
     assert same_setting(spec.arguments(it.setting), spec.defaults())
-    assert "reference" in inspect.signature(spec.func).parameters
+
+
+@pytest.mark.parametrize("result_id", sorted(RESULTS))
+def test_a_reference_argument_is_used(result_id):
+    """No dead arguments: a rows function that takes ``reference`` gives other rows with it."""
+    _, spec = RESULTS[result_id]
+    if not spec.has_reference:
+        with pytest.raises(ValueError, match="no independent method"):
+            reproduce(result_id, reference=True)
+        return
+    source = inspect.getsource(spec.func)
+    body = source.split('"""')[2] if source.count('"""') >= 2 else source
+    assert "reference" in body, f"{spec.func.__name__} ignores its reference argument"

@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 import scipy.linalg
-from airfoil_delay import design_lqr, join_gain, state_space, system_matrices
+from airfoil_delay import DelaySystem, design_lqr, join_gain, state_space, system_matrices
 from airfoil_delay.delay import delay_margin_exact, frequency_sweep, frontier
 from airfoil_delay.hybrid import critical_delay_hybrid, grid_ranges
 from airfoil_delay.paper.published import load_table
@@ -21,12 +21,13 @@ from airfoil_delay.tracking import match_to
 
 def lqr_system(V):
     d = design_lqr(V)
-    return d.A, -d.B @ d.G
+    return tuple(d.system)
 
 
 def placement_systems():
     A, B = state_space(30.0)
-    return [(A, -B @ join_gain(r["f"], r["g"])) for r in load_table("table8")["rows"]]
+    return [tuple(DelaySystem.closed_loop(A, B, join_gain(r["f"], r["g"])))
+            for r in load_table("table8")["rows"]]
 
 
 @pytest.mark.parametrize("a", [1.0, 2.5])
@@ -138,7 +139,7 @@ def test_paper_pencil_matches_the_state_space_expansion(p):
     assert P.shape == (2 * (p + 1), 2 * (p + 1))
     paper = scipy.linalg.eigvals(P, Q)
     paper = paper[np.isfinite(paper)]
-    A0, A1 = d.A, -d.B @ d.G
+    A0, A1 = d.system
     ours = taylor_eigenvalues(A0, A1, 0.02, p)
     assert ours.size == paper.size == 2 * (p + 1)
     # Primaries agree closely; far secondaries are ill-conditioned in the paper's form ...

@@ -3,7 +3,7 @@ import math
 
 import numpy as np
 import pytest
-from airfoil_delay import design_lqr, join_gain, state_space
+from airfoil_delay import DelaySystem, design_lqr, join_gain, state_space
 from airfoil_delay.delay import delay_margin_exact, frequency_sweep
 from airfoil_delay.paper.published import load_table
 
@@ -11,8 +11,8 @@ from airfoil_delay.paper.published import load_table
 def _paper_systems():
     d = design_lqr(30.0)
     A, B = state_space(30.0)
-    systems = [("LQR 30 m/s", d.A, -d.B @ d.G)]
-    systems += [(f"Table 8 {r['case']}", A, -B @ join_gain(r["f"], r["g"]))
+    systems = [("LQR 30 m/s", *d.system)]
+    systems += [(f"Table 8 {r['case']}", *DelaySystem.closed_loop(A, B, join_gain(r["f"], r["g"])))
                 for r in load_table("table8")["rows"]]
     return systems
 

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from airfoil_delay import DelaySystem, delay_margin_exact, paper_poles, state_space
 from airfoil_delay.paper import RESULTS, owner, reproduce
-from airfoil_delay.paper.errata import UNREVIEWED
+from airfoil_delay.paper.errata import UNREVIEWED, exact_rows
 from airfoil_delay.paper.published import flatten, load_table, published_numbers, table_ids
 from airfoil_delay.paper.regression import (
     CLASSES,
@@ -72,7 +72,7 @@ def test_each_erratum_is_consistent(key):
         assert e["exact_method"].startswith("none")
         return
     # ... and the exact value is today's independent reference value.
-    ref = flatten(load_table(table), reproduce(result_id, reference=True).rows)
+    ref, _ = exact_rows(result_id)
     assert ref[number][0] == pytest.approx(e["exact"], abs=tolerance(num.decimals + 4))
     if RESULTS[result_id][1].same_quantity_reference:  # an exact value of the same quantity
         assert abs(e["exact"] - num.value) > tolerance(num.decimals)

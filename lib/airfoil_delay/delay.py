@@ -318,16 +318,16 @@ def frequency_sweep(A0, A1, omega_min=None, omega_max=None, n_omega=4001, readin
 def _det_and_gradient(A0, A1, omega, tau):
     """F = det(j omega I - A0 - A1 e^{-j omega tau}) and dF/d(omega, tau)."""
     e = np.exp(-1j * omega * tau)
-    I = np.eye(A0.shape[0])
-    M = 1j * omega * I - A0 - A1 * e
-    return det_and_derivatives(M, (1j * I + 1j * tau * A1 * e, 1j * omega * A1 * e))
+    eye = np.eye(A0.shape[0])
+    M = 1j * omega * eye - A0 - A1 * e
+    return det_and_derivatives(M, (1j * eye + 1j * tau * A1 * e, 1j * omega * A1 * e))
 
 
 def characteristic_newton(A0, A1, omega, tau, max_iter=20):
     """Polish an imaginary-axis root ``(omega, tau)`` of Eq. (24) by Newton's method.
 
     Solves the two real equations Re F = Im F = 0 of
-    ``F(omega, tau) = det(j omega I - A0 - A1 exp(-j omega tau))``. The result is
+    ``F(omega, tau) = det(j omega eye - A0 - A1 exp(-j omega tau))``. The result is
     not checked: see :func:`delay_margin_exact`, which verifies it.
     """
     A0, A1 = DelaySystem(A0, A1, require_stable=False)
@@ -377,8 +377,8 @@ def _pencil_crossings(B0, B1, tol):
     Chen-Gu-Nett pencil, and the candidates that could not be verified although
     they lie within ``tol`` of the unit circle and of the imaginary axis."""
     n = B0.shape[0]
-    I = np.eye(n)
-    K0, K1, K2 = np.kron(I, B1), np.kron(B0, I) + np.kron(I, B0), np.kron(B1, I)
+    eye = np.eye(n)
+    K0, K1, K2 = np.kron(eye, B1), np.kron(B0, eye) + np.kron(eye, B0), np.kron(B1, eye)
     m = n * n
     Z, E = np.zeros((m, m)), np.eye(m)
     z = scipy.linalg.eig(np.block([[Z, E], [-K0, -K1]]), np.block([[E, Z], [Z, K2]]),

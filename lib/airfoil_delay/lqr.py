@@ -1,8 +1,8 @@
 """LQR state-feedback design (Sec. 3.1, Eqs. 12-15; Tables 2, 4, 5 and 7).
 
 The gain ``G`` (2 x n; n = 4 for the paper's model) acts on
-``y = [h, alpha, h_dot, alpha_dot, ...]`` through ``w = -G y``. The paper prints it as the displacement and velocity gains of
-Eq. (10), ``G = [g^T f^T]``, each printed row by row.
+``y = [h, alpha, h_dot, alpha_dot, ...]`` through ``w = -G y``. The paper prints it as
+the displacement and velocity gains of Eq. (10), ``G = [g^T f^T]``, each row by row.
 """
 import dataclasses
 import math

@@ -44,10 +44,10 @@ def newton_root(A0, A1, tau, s, max_iter=30):
 
 
 def _newton_root(A0, A1, tau, s, max_iter=30):
-    I = np.eye(A0.shape[0])
+    eye = np.eye(A0.shape[0])
     for _ in range(max_iter):
         e = np.exp(-s * tau)
-        f, (df,) = det_and_derivatives(s * I - A0 - A1 * e, (I + tau * A1 * e,))
+        f, (df,) = det_and_derivatives(s * eye - A0 - A1 * e, (eye + tau * A1 * e,))
         if df == 0:
             break
         step = f / df

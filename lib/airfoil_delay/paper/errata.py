@@ -28,7 +28,7 @@ from .published import flatten, load_table
 from .registry import RESULTS, owner, reproduce
 from .regression import GRID_COLUMNS, load_errata, tolerance
 
-__all__ = ["Plan", "plan", "apply", "UNREVIEWED"]
+__all__ = ["Plan", "plan", "apply", "exact_rows", "UNREVIEWED"]
 
 UNREVIEWED = "UNREVIEWED"
 
@@ -42,8 +42,16 @@ ABOUT = ("Disagreements between the paper's printed numbers and this companion's
 
 _HYBRID_TABLES = ("table3", "table6", "table9", "table11")
 
-#: For quotes of the text: what the result's ``reference=True`` rows hold.
-TEXT_EXACT = {"fig7": "delay_margin_exact of every gain (signs of Delta omega_c from exact crossings)"}
+def exact_rows(result_id):
+    """``(flattened rows, method)`` of the independent values of ``result_id``: its
+    ``reference=True`` rows, or its own rows where they are exact (``Rows.exact``);
+    ``(None, None)`` where there is neither."""
+    _, spec = RESULTS[result_id]
+    if spec.has_reference:
+        return flatten(load_table(spec.table), reproduce(result_id, reference=True).rows), None
+    if spec.exact:
+        return flatten(load_table(spec.table), reproduce(result_id).rows), spec.exact
+    return None, None
 
 
 @dataclasses.dataclass
@@ -95,17 +103,18 @@ def _dumps(body):
 
 def _exact(table, key, result_id, refs):
     if result_id not in refs:
-        refs[result_id] = flatten(load_table(table), reproduce(result_id, reference=True).rows)
+        refs[result_id] = exact_rows(result_id)
+    rows, exact_method = refs[result_id]
     column = key.split(" | ")[-1]
-    value = refs[result_id].get(key, (math.nan,))[0]
+    value = rows.get(key, (math.nan,))[0] if rows else None
     if RESULTS[result_id][1].same_quantity_reference:
         return value, "airfoil_delay.reference (an independent method for the same quantity)"
     if table in _HYBRID_TABLES and column in ("tau_c", "omega_c"):
         return value, "delay_margin_exact (true critical delay, not the Taylor prediction)"
     if column in GRID_COLUMNS:
         return None, "none: a value read on the paper's frequency grid has no exact counterpart"
-    if result_id in TEXT_EXACT:
-        return value, TEXT_EXACT[result_id]
+    if exact_method:
+        return value, exact_method
     return None, "none (no independent method for this quantity)"
 
 

@@ -34,8 +34,8 @@ class Rows:
     table : str
         The published table in ``data/published``.
     func : callable
-        ``func(reference=False, **kwargs)`` returns the rows; ``reference=True``
-        recomputes them by independent methods.
+        ``func(**kwargs)`` returns the rows; a ``func`` that takes ``reference``
+        recomputes them by independent methods when it is True.
     kwargs : callable, optional
         The item's setting -> the keyword arguments of ``func`` (default: the
         setting's entries that ``func`` takes).
@@ -45,6 +45,9 @@ class Rows:
     same_quantity_reference : bool
         Whether ``reference=True`` gives the same quantities (else the exact margin
         beside a prediction).
+    exact : str, optional
+        For rows that are themselves computed by an exact method (no independent one
+        exists), that method, which the errata quote.
     """
 
     table: str
@@ -52,6 +55,12 @@ class Rows:
     kwargs: object = None
     quote_group: str = None
     same_quantity_reference: bool = False
+    exact: str = None
+
+    @property
+    def has_reference(self):
+        """Whether ``func`` has an independent method (takes ``reference``)."""
+        return "reference" in inspect.signature(self.func).parameters
 
     def arguments(self, setting, **override):
         """Every keyword argument of ``func`` for an item's setting, in ``func``'s order
@@ -185,6 +194,8 @@ class Run:
         spec = results[result_id]
         defaults = spec.arguments(self.item.setting)
         setting = spec.arguments(self.values, **override)
+        if reference and not spec.has_reference:
+            raise ValueError(f"{result_id} has no independent method to recompute it by")
         paper = self.paper and not reference and same_setting(setting, defaults)
         return _result(result_id, spec, setting, paper, reference)
 
@@ -219,7 +230,7 @@ class Run:
 
 @functools.lru_cache(maxsize=256)
 def _cached(func, key, reference):
-    return func(reference=reference, **_thaw(key))
+    return func(**_thaw(key), **({"reference": True} if reference else {}))
 
 
 def _freeze(x):
@@ -244,7 +255,7 @@ def _result(result_id, spec, setting, paper, reference):
     try:
         hash(key)
     except TypeError:  # an unhashable argument (an AirfoilParameters is hashable)
-        rows = spec.func(reference=reference, **setting)
+        rows = spec.func(**setting, **({"reference": True} if reference else {}))
     else:
         rows = copy.deepcopy(_cached(spec.func, key, reference))
     return Result(result_id, spec.table, rows, setting, paper, spec.defaults(), func=spec.func,

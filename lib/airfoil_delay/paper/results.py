@@ -8,6 +8,7 @@ which item of the paper is declared in :mod:`airfoil_delay.paper.registry`; the
 functions that compute them live in the modules of the paper's sections.
 """
 import dataclasses
+import inspect
 import json
 import math
 
@@ -122,8 +123,8 @@ class Result:
     defaults : dict
         The paper's setting, in the one form it is saved in.
     func : callable
-        ``func(reference=False, **setting)`` gives the rows (``reference=True``: by
-        the independent methods, for :meth:`versus_exact`).
+        ``func(**setting)`` gives the rows (with ``reference=True``, where it takes it,
+        by the independent methods, for :meth:`versus_exact`).
     quote_group : str
         For quotes of the text (``table == "text"``): the ``result`` field of the
         quotes that belong here.
@@ -178,6 +179,8 @@ class Result:
     def versus_exact(self, columns=("tau_c", "omega_c")):
         """The rows beside the independent reference (for Tables 3 and 6, the exact
         delay margin), with the difference per row."""
+        if "reference" not in inspect.signature(self.func).parameters:
+            raise ValueError(f"{self.id} has no independent method to compare with")
         reference = self.func(reference=True, **self.setting)
         return render_versus(self.table, self.rows, reference, columns,
                              names=("library", "reference") if self.same_quantity_reference

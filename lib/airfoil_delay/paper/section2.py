@@ -11,7 +11,7 @@ from .results import params_of
 __all__ = ["ITEMS", "table1", "fig2"]
 
 
-def table1(airfoil=None, reference=False):
+def table1(airfoil=None):
     """Table 1: the airfoil parameters in use (with the derived x_alpha, I_alpha)."""
     p = params_of(airfoil)
     return [{k: v for k, v in p.as_dict().items()}]
@@ -72,7 +72,7 @@ ITEMS = [
     Item("fig2", 1, "Fig. 2 — Stability of the uncontrolled airfoil", "figure", "2",
          "01_fig02_uncontrolled_stability.ipynb",
          setting={"V_max": 60.0, "dV": 0.5, "airfoil": {}},
-         results={"table1": Rows("table1", table1, same_quantity_reference=True),
+         results={"table1": Rows("table1", table1),
                   "fig2": Rows("text", fig2, quote_group="fig2", same_quantity_reference=True)},
          figures={"fig02": _fig2_figure}),
 ]

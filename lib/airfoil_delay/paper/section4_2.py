@@ -29,7 +29,7 @@ def table5(speeds=PAPER_SPEEDS, weighting=1, airfoil=None, reference=False):
             for V in speeds]
 
 
-def table7(reference=False):
+def table7():
     """Table 7: the four Bryson weightings (Eqs. 14-15) as Q and R diagonals."""
     return [{"case": c, "y_max": [None if math.isinf(x) else x for x in w.y_max],
              "Q_diag": w.Q.diagonal().tolist(), "R_diag": w.R.diagonal().tolist()}
@@ -112,7 +112,7 @@ ITEMS = [
                   "table6_quotes": Rows("text", table6_quotes, _over_speeds, quote_group="table6")}),
     Item("table7", 10, "Table 7 — The four LQR weightings", "table", "4.2",
          "10_table07_lqr_weightings.ipynb", setting={"V": 30.0, "airfoil": {}},
-         results={"table7": Rows("table7", table7, lambda setting: {}, same_quantity_reference=True)},
+         results={"table7": Rows("table7", table7, lambda setting: {})},
          texts={"gains": _weighting_gains}),
     Item("fig6", 11, "Fig. 6 — Poles and critical delays for the four LQR weightings", "figure", "4.2",
          "11_fig06_lqr_weightings.ipynb",

@@ -7,6 +7,7 @@ import numpy as np
 
 from ..delay import delay_margin_exact
 from ..families import placement_families
+from ..hybrid import critical_delay_hybrid
 from ..lqr import join_gain, split_gain
 from ..model import state_space
 from ..placement import block_correlation, correlation_matrix, paper_poles, place_knv0
@@ -18,7 +19,7 @@ from .published import load_table
 from .results import params_of, prediction_row
 from .tables import render
 
-__all__ = ["ITEMS", "placement_gains", "family_members", "own_placement_rows", "Fig12Data",
+__all__ = ["ITEMS", "placement_gains", "family_members", "Fig12Data",
            "fig12_data", "table8", "table9", "table10", "table11", "fig7", "fig9", "fig11"]
 
 
@@ -92,12 +93,7 @@ def _placement_rows(speeds, gamma, params, n_starts, seed, spread=False):
     return rows
 
 
-def own_placement_rows(speeds, gamma=-1.0, params=None):
-    """``[{case, V, f, g}, ...]``: this companion's gain of each family at each speed."""
-    return _placement_rows(speeds, gamma, params_of(params), N_STARTS, SEED)
-
-
-def table8(V=30.0, gamma=-1.0, airfoil=None, n_starts=N_STARTS, seed=SEED, reference=False):
+def table8(V=30.0, gamma=-1.0, airfoil=None, n_starts=N_STARTS, seed=SEED):
     """Table 8: one pole-placement gain per family at one speed (Sec. 4.3, Eq. 16).
 
     The gains are converged KNV method-0 solutions from random starts (see
@@ -111,8 +107,7 @@ def table8(V=30.0, gamma=-1.0, airfoil=None, n_starts=N_STARTS, seed=SEED, refer
     return [{k: r[k] for k in ("case", "f", "g", "family")} for r in rows[::-1]]  # 30+ first
 
 
-def table10(speeds=tuple(range(25, 36)), gamma=-1.0, airfoil=None, n_starts=N_STARTS, seed=SEED,
-            reference=False):
+def table10(speeds=tuple(range(25, 36)), gamma=-1.0, airfoil=None, n_starts=N_STARTS, seed=SEED):
     """Table 10: the two families' gains from V = 25 to 35 m/s (with their families' ranges)."""
     return _placement_rows(speeds, gamma, params_of(airfoil), n_starts, seed, spread=True)
 
@@ -173,7 +168,7 @@ def table11(speeds=tuple(range(25, 36)), order=5, gains="published", gamma=-1.0,
             for c, (Vc, G) in cases.items()]
 
 
-def fig7(V=30.0, gamma=-1.0, airfoil=None, n=100, eps_max=1e-8, seed=0, reference=False):
+def fig7(V=30.0, gamma=-1.0, airfoil=None, n=100, eps_max=1e-8, seed=0):
     """The numbers Sec. 4.3 quotes with Fig. 7: omega_0, the two groups' critical delays
     and the signs of their Delta omega_c, and the signs that define cases 30+ and 30-.
 
@@ -235,28 +230,36 @@ def fig11(V=30.0, airfoil=None, chi=0.01, t_end=2.0, order=6, reference=False):
 class Fig12Data:
     """Fig. 12: (tau_c, omega_c) of both placement families over V, and their correlation.
 
-    ``families[sign]`` is ``(tau_c, omega_c)`` arrays over ``speeds`` (order-5 hybrid
-    prediction); ``R`` the correlation r_ab (Eq. 28) of all gains, V- first then V+,
-    with ``labels`` naming them.
+    ``families[sign]`` is ``(tau_c, omega_c)`` arrays over ``speeds`` (the order-5 hybrid
+    prediction, as Table 11); ``R`` the correlation r_ab (Eq. 28) of all gains, V- first
+    then V+, with ``labels`` naming them and ``family`` the sign of each.
     """
 
     speeds: list
     families: dict
     R: np.ndarray
     labels: list
+    family: list
 
 
-def fig12_data(speeds=tuple(range(25, 36)), gamma=-1.0, params=None, order=5):
-    """Data of Fig. 12 for this companion's own placements."""
-    rows = table11(speeds, order=order, gains="own", gamma=gamma, airfoil=params)
-    gains = own_placement_rows(speeds, gamma, params)
-    families = {s: (np.array([r["tau_c"] for r in rows if r["case"].endswith(s)]),
-                    np.array([r["omega_c"] for r in rows if r["case"].endswith(s)]))
+def fig12_data(speeds=tuple(range(25, 36)), gamma=-1.0, params=None, order=5, eps=1e-2,
+               d_omega=PAPER_D_OMEGA["table11"], reading="paper"):
+    """Data of Fig. 12 for this companion's own placements (those of Table 10)."""
+    p = params_of(params)
+    gains, margins = {"-": [], "+": []}, {"-": [], "+": []}
+    for V in speeds:
+        F = _families(float(V), gamma, p, N_STARTS, SEED)
+        A, B = state_space(V, p)
+        for sign, P in (("-", F.minus), ("+", F.plus)):
+            r = critical_delay_hybrid(*DelaySystem.closed_loop(A, B, P.G), order=order, eps=eps,
+                                      d_omega=d_omega, reading=reading)
+            gains[sign].append(P.G)
+            margins[sign].append(r.margin())
+    families = {s: (np.array([m.tau_c for m in margins[s]]), np.array([m.omega_c for m in margins[s]]))
                 for s in "+-"}
-    ordered = ([r for r in gains if r["case"].endswith("-")]
-               + [r for r in gains if r["case"].endswith("+")])
-    R = correlation_matrix([join_gain(r["f"], r["g"]) for r in ordered])
-    return Fig12Data(list(speeds), families, R, [r["case"] for r in ordered])
+    family = [s for s in "-+" for _ in speeds]
+    return Fig12Data(list(speeds), families, correlation_matrix(gains["-"] + gains["+"]),
+                     [f"{int(V)}{s}" for s in "-+" for V in speeds], family)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -385,7 +388,7 @@ def _fig12_summary(run):
     for s in "-+":
         t, w = data.families[s]
         lines.append(f"V{s}: tau_c {t.min():.4f}-{t.max():.4f} s, omega_c {w.min():.2f}-{w.max():.2f} rad/s")
-    within, across = block_correlation(data.R, [label[-1] for label in data.labels])
+    within, across = block_correlation(data.R, data.family)
     lines.append(f"r_ab within families >= {within:.4f}, across <= {across:.4f}")
     return "\n".join(lines)
 
@@ -408,13 +411,15 @@ def _fig13_data(gammas, n_speeds, starts, seed, airfoil):
                                    starts=starts, seed=seed, params=params_of(airfoil))
 
 
+#: Fig. 7's quoted numbers are themselves exact margins (there is no other method).
+FIG7_EXACT = "delay_margin_exact of every gain (signs of Delta omega_c from exact crossings)"
 _PERTURBATIONS = {"V": 30.0, "gamma": -1.0, "airfoil": {}, "n": 100, "eps_max": 1e-8, "seed": 0}
 _SPEEDS = {"V_min": 25, "V_max": 35}
 
 ITEMS = [
     Item("fig7", 12, "Fig. 7 — Pole placement under 1e-8 perturbations of the poles", "figure", "4.3",
          "12_fig07_placement_perturbations.ipynb", setting=_PERTURBATIONS, compute=_perturbations,
-         results={"fig7": Rows("text", fig7, quote_group="fig7")},
+         results={"fig7": Rows("text", fig7, quote_group="fig7", exact=FIG7_EXACT)},
          figures={"fig07": _fig7_figure},
          texts={"summary": lambda run: "\n".join(run.data.summary(k) for k in ("deterministic", "rotated")),
                 "members": _fig7_members}),
