@@ -5,11 +5,14 @@ Each figure is the best of several repeats, so that a busy machine inflates it l
 import time
 
 import numpy as np
-from airfoil_delay import design_lqr, eigenvalues, flutter_speed, frequency_crossing
+from airfoil_delay import (design_lqr, eigenvalues, flutter_speed, frequency_crossing, paper_poles,
+                           state_space)
 from airfoil_delay.delay import delay_margin_exact, frequency_sweep
 from airfoil_delay.hybrid import critical_delay_hybrid
-from airfoil_delay.paper import reproduce
-from airfoil_delay.paper.section4_1 import hybrid_row
+from airfoil_delay.paper import clear_caches, reproduce
+from airfoil_delay.paper.studies import parametric_data
+from airfoil_delay.placement import place_knv0
+from airfoil_delay.simulation import simulate
 
 
 def best(func, repeat=5, number=1):
@@ -32,8 +35,11 @@ def main():
     rows.append(("flutter speed V_f (root finding)", best(flutter_speed), ""))
     rows.append(("frequency crossing (root finding)", best(frequency_crossing, repeat=3), ""))
     rows.append(("one LQR design with pole association", best(lambda: design_lqr(30.0), number=5), ""))
-    rows.append(("Tables 4 + 5 (36 speeds, LQR)",
-                 best(lambda: reproduce("table5"), repeat=3), "the rows of both tables"))
+    def table5():
+        clear_caches()
+        reproduce("table5")
+
+    rows.append(("Tables 4 + 5 (36 speeds, LQR)", best(table5, repeat=3), "the rows of both tables"))
     A0, A1 = design_lqr(30.0).system
     rows.append(("exact delay margin (Chen-Gu-Nett pencil + Newton), per case",
                  best(lambda: delay_margin_exact(A0, A1), number=20), "target <= 1 ms"))
@@ -43,39 +49,30 @@ def main():
                  best(lambda: critical_delay_hybrid(A0, A1), repeat=3), "target <= 100 ms"))
 
     def table6():
-        hybrid_row.cache_clear()
+        clear_caches()
         reproduce("table6")
 
     rows.append(("Table 6 (36 speeds: LQR design + hybrid)", best(table6, repeat=2),
                  "target <= 5 s"))
-    from airfoil_delay.simulation import simulate
     tau = 1.01 * delay_margin_exact(A0, A1)[0]
     rows.append(("2 s response at tau_c (1 + chi), method of steps + DOP853",
                  best(lambda: simulate(A0, A1, tau, 2.0), repeat=3), "target <= 1 s"))
     coarse, fine = simulate(A0, A1, tau, 2.0), simulate(A0, A1, tau, 2.0, rtol=1e-11, atol=1e-15)
     err = np.abs(coarse.y - fine.y).max() / np.abs(fine.y).max()
     rows.append(("  its error against a run at 10x finer tolerance", 0.0, f"relative {err:.1e}"))
-    from airfoil_delay.model import state_space
-    from airfoil_delay.placement import paper_poles, place_knv0
     A, B = state_space(30.0)
     poles = paper_poles(A)
     rows.append(("one robust placement (KNV method 0, 5 sweeps)",
                  best(lambda: place_knv0(A, B, poles), number=20), "target <= 20 ms"))
 
     def table10():
-        from airfoil_delay import results
-        results._families.cache_clear()
-        results._family_spread.cache_clear()
+        clear_caches()
         reproduce("table10")
 
     rows.append(("Table 10 (11 speeds: two families + 1000-member ranges each)",
                  best(table10, repeat=1), "target <= 30 s"))
 
-    def fig13():
-        from airfoil_delay.paper.studies import parametric_data
-        parametric_data()
-
-    rows.append(("Fig. 13: 15,000 placements + exact delay margins", best(fig13, repeat=1),
+    rows.append(("Fig. 13: 15,000 placements + exact delay margins", best(parametric_data, repeat=1),
                  "target <= 3 min"))
     width = max(len(r[0]) for r in rows)
     print(f"{'benchmark':<{width}}  {'time':>10}")

@@ -11,8 +11,8 @@ True
 """
 from .figures import absolute
 from .items import Item, Rows, Run
-from .registry import ITEMS, RESULTS, item, items, owner, parameters, reproduce, run
+from .registry import ITEMS, RESULTS, clear_caches, item, items, owner, parameters, reproduce, run
 from .results import Result
 
 __all__ = ["Item", "Rows", "Run", "Result", "ITEMS", "RESULTS", "item", "items", "run",
-           "parameters", "reproduce", "owner", "absolute"]
+           "parameters", "reproduce", "owner", "absolute", "clear_caches"]

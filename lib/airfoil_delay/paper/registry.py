@@ -7,11 +7,13 @@ its section (:mod:`~airfoil_delay.paper.section2`, ``section4_1``, ``section4_2`
 Tests, the report and the README take the list of items from here.
 """
 from . import extensions, section2, section4_1, section4_2, section4_3, supplements
+from . import items as items_module
 from .items import Run
 from .published import load_table
 from .results import same_setting
 
-__all__ = ["ITEMS", "RESULTS", "item", "items", "run", "parameters", "reproduce", "owner"]
+__all__ = ["ITEMS", "RESULTS", "item", "items", "run", "parameters", "reproduce", "owner",
+           "clear_caches"]
 
 #: Every item, by id, in notebook order.
 ITEMS = {i.id: i for i in sorted([*section2.ITEMS, *section4_1.ITEMS, *section4_2.ITEMS,
@@ -32,6 +34,13 @@ def _check_registry():
 
 
 _check_registry()
+
+
+def clear_caches():
+    """Forget every computed row and family (for benchmarks, which time the work itself)."""
+    for cached in (items_module._cached, section4_1.hybrid_row, section4_3._families,
+                   section4_3._family_spread):
+        cached.cache_clear()
 
 
 def items(kind=None):
