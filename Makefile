@@ -29,7 +29,7 @@ venv: $(STAMP)
 
 figures: $(STAMP)
 	MPLBACKEND=Agg $(BIN)/python tools/run_notebooks.py --out build/notebooks $(NOTEBOOKS)
-	$(BIN)/python -m airfoil_delay.paper.regression
+	$(BIN)/python -m airfoil_delay.paper.report
 
 update-notebooks: $(STAMP)
 	MPLBACKEND=Agg $(BIN)/python tools/run_notebooks.py --in-place $(NOTEBOOKS)

@@ -10,7 +10,12 @@ import pytest
 from airfoil_delay import DelaySystem, delay_margin_exact, paper_poles, state_space
 from airfoil_delay.paper import RESULTS, owner, reproduce
 from airfoil_delay.paper.errata import UNREVIEWED, exact_rows
-from airfoil_delay.paper.published import flatten, load_table, published_numbers, table_ids
+from airfoil_delay.paper.published import (
+    flatten,
+    load_table,
+    published_numbers,
+    table_ids,
+)
 from airfoil_delay.paper.regression import (
     CLASSES,
     FAILING,
@@ -19,9 +24,9 @@ from airfoil_delay.paper.regression import (
     count_classes,
     format_checks,
     load_errata,
-    report,
     tolerance,
 )
+from airfoil_delay.paper.report import report
 from airfoil_delay.paper.section4_3 import family_members
 
 ERRATA = load_errata()
