@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 import airfoil_delay
-from airfoil_delay.paper import RESULTS, items, registry, reproduce
+from airfoil_delay.paper import RESULTS, items, parameters, registry, reproduce, run
 from airfoil_delay.paper.results import same_setting
 
 PACKAGE = Path(airfoil_delay.__file__).parent
@@ -117,3 +117,12 @@ def test_a_reference_argument_is_used(result_id):
     source = inspect.getsource(spec.func)
     body = source.split('"""')[2] if source.count('"""') >= 2 else source
     assert "reference" in body, f"{spec.func.__name__} ignores its reference argument"
+
+
+def test_notebook_variables_are_not_parameters():
+    """In Jupyter, rerunning the run cell after later cells must not see their variables as
+    parameters; a misspelt parameter (papermill -p Vinf 40) still is an error."""
+    namespace = {"V": 31.0, "result": [1], "paths": ["figures/fig03.png"], "np": object()}
+    assert parameters(namespace) == {"V": 31.0}
+    with pytest.raises(ValueError, match="unknown parameter Vinf: 02_table02_lqr_v30.ipynb takes V"):
+        run("table2", **parameters({"Vinf": 40}))

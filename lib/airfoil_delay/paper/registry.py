@@ -6,9 +6,14 @@ its section (:mod:`~airfoil_delay.paper.section2`, ``section4_1``, ``section4_2`
 :mod:`~airfoil_delay.paper.extensions`); this module gathers them in notebook order.
 Tests, the report and the README take the list of items from here.
 """
+import ast
+import functools
+import json
+
 from . import extensions, section2, section4_1, section4_2, section4_3, supplements
 from . import items as items_module
 from .items import Run
+from .paths import project_root
 from .published import load_table
 from .results import same_setting
 
@@ -63,12 +68,34 @@ def item(item_id):
 _LITERAL = (bool, int, float, str, list, tuple, dict, type(None))
 
 
+@functools.lru_cache(maxsize=1)
+def _notebook_names():
+    """Names the notebooks' own cells bind (besides their parameters cells): never parameters."""
+    names = set()
+    for it in ITEMS.values():
+        path = project_root() / "notebooks" / it.notebook
+        if not path.is_file():
+            continue
+        for cell in json.loads(path.read_text(encoding="utf-8"))["cells"]:
+            if cell["cell_type"] != "code" or "parameters" in cell.get("metadata", {}).get("tags", []):
+                continue
+            for stmt in ast.parse("".join(cell["source"])).body:  # the cell's own globals
+                targets = stmt.targets if isinstance(stmt, ast.Assign) else \
+                    [stmt.target] if isinstance(stmt, (ast.AnnAssign, ast.AugAssign)) else []
+                names.update(n.id for t in targets for n in ast.walk(t) if isinstance(n, ast.Name))
+    return frozenset(names)
+
+
 def parameters(namespace):
     """The parameters a notebook holds: the literal values bound in ``namespace``
     (its ``globals()``: the parameters cell and what papermill injected), for
-    :func:`run`, which refuses any that the item does not take."""
+    :func:`run`, which refuses any that the item does not take. Names that the
+    notebooks' other cells bind (``result``, ``paths``, ...) are left out, so that
+    rerunning the cell in Jupyter after later ones does not look like a parameter."""
+    own = _notebook_names()
     return {k: v for k, v in namespace.items()
-            if not k.startswith("_") and k not in ("In", "Out") and isinstance(v, _LITERAL)}
+            if not k.startswith("_") and k not in ("In", "Out") and k not in own
+            and isinstance(v, _LITERAL)}
 
 
 def run(item_id, **setting):
