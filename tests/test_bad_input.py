@@ -102,14 +102,14 @@ def test_bad_input_gets_a_clear_error(name, call, match):
 
 
 def test_no_false_reasons():
-    """flutter_speed's grid no longer jumps over V_f; design_lqr at 1e6 m/s gives its true reason."""
+    """flutter_speed's grid no longer jumps over V_f; design_lqr at 1e6 m/s says why its poles carry no label."""
     V_f, _ = model.flutter_speed(v_max=4e5)
     assert V_f == pytest.approx(model.flutter_speed()[0], rel=1e-12)
     A6, B6 = ad.state_space(1e6)
     G6 = lqr.lqr_gain(A6, B6, ad.LQR_CASES[1].Q, ad.LQR_CASES[1].R)  # B = [0; I] is stabilising
     assert np.all(np.linalg.eigvals(A6 - B6 @ G6).real < 0)
-    with pytest.raises(ValueError, match="not oscillatory"):
-        lqr.design_lqr(1e6)
+    d = lqr.design_lqr(1e6)  # designed; what cannot be labelled is said, not refused
+    assert np.all(np.isnan(d.lambda_uncontrolled)) and "not oscillatory" in d.note
 
 
 def test_edge_cases_that_are_valid_stay_valid():

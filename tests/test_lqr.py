@@ -8,6 +8,7 @@ from airfoil_delay import (
     associate_poles,
     bryson,
     closed_loop_poles,
+    delay_margin_exact,
     design_lqr,
     join_gain,
     lqr_gain,
@@ -118,3 +119,15 @@ def test_custom_weighting():
     d = design_lqr(30.0, w)
     assert d.weighting is w
     np.testing.assert_allclose(d.G, design_lqr(30.0, 2).G)
+
+
+def test_design_beyond_the_oscillatory_range_labels_what_it_can():
+    """At V >= 69 m/s the pair 3,4 of Table 1's airfoil is two real poles: the design works,
+    its tau_c exists (0.01335 s at 70 m/s), the pair 1,2 keeps its label and the rest is said."""
+    d = design_lqr(70.0)
+    assert d.lambda_uncontrolled[0].imag > 0 and d.lambda_uncontrolled[0].real > 0
+    assert np.isnan(d.lambda_uncontrolled[1]) and np.isnan(d.lambda_controlled[1])
+    assert len(d.unlabelled) == 2 and all(u.imag == 0 for u, _ in d.unlabelled)
+    assert "not oscillatory" in d.note and "V = 70 m/s" in d.note
+    assert round(delay_margin_exact(*d.system).tau_c, 5) == 0.01335
+    assert design_lqr(30.0).note == "" and not design_lqr(30.0).unlabelled

@@ -232,9 +232,14 @@ class LQRDesign:
     lambda_uncontrolled : (2,) complex ndarray
         ``[lambda_1, lambda_3]``: the poles of positive imaginary part of the
         uncontrolled pairs 1,2 (the unstable mode above V_f: largest real part)
-        and 3,4.
+        and 3,4. A mode that is not oscillatory at this speed (at V >= 69 m/s the
+        stable pair 3,4 of Table 1's airfoil splits into two real poles) has no such
+        pole: its entry is ``nan`` and its poles are in ``unlabelled``.
     lambda_controlled : (2,) complex ndarray
         The controlled poles associated with them (:func:`associate_poles`).
+    unlabelled : tuple of (complex, complex)
+        ``(uncontrolled, controlled)`` for every real uncontrolled pole: the poles the
+        pair labels of the paper do not name.
     """
 
     V: float
@@ -248,6 +253,16 @@ class LQRDesign:
     g: np.ndarray
     lambda_uncontrolled: np.ndarray
     lambda_controlled: np.ndarray
+    unlabelled: tuple = ()
+
+    @property
+    def note(self):
+        """What the pair labels leave out, in words ('' when every mode is oscillatory)."""
+        if not self.unlabelled:
+            return ""
+        poles = ", ".join(f"{u.real:.4g} (controlled {c.real:.4g}{c.imag:+.4g}j)" for u, c in self.unlabelled)
+        return (f"at V = {self.V:g} m/s a mode of the uncontrolled airfoil is not oscillatory: its real "
+                f"poles {poles} have no pair label (nan in lambda_uncontrolled/lambda_controlled)")
 
     @property
     def system(self):
@@ -291,11 +306,14 @@ def design_lqr(V, weighting=1, params=None, aero="quasi-steady"):
     m = B.shape[1]
     f, g = split_gain(G[:, :2 * m])  # on [h, alpha, h_dot, alpha_dot]; lag gains stay in G
     open_loop, closed = associate_poles(A, B, G)
-    up = open_loop.imag > 0
-    if up.sum() != 2:
-        raise ValueError(f"at V = {V:g} m/s a mode of the uncontrolled airfoil is not "
-                         "oscillatory; the paper's pole pairs are undefined")
+    # Label what can be labelled: each oscillatory pair by its upper pole, the unstable
+    # mode (largest real part) first; slots of modes that are real pairs stay nan.
+    tol = 1e-9 * max(1.0, np.abs(open_loop).max())
+    up, real = open_loop.imag > tol, np.abs(open_loop.imag) <= tol
     order = np.argsort(-open_loop[up].real)
+    slots = max(2, int(up.sum()))
+    lam_u, lam_c = np.full(slots, complex(np.nan, np.nan)), np.full(slots, complex(np.nan, np.nan))
+    lam_u[:up.sum()], lam_c[:up.sum()] = open_loop[up][order], closed[up][order]
+    unlabelled = tuple((complex(o.real, 0.0), complex(c)) for o, c in zip(open_loop[real], closed[real]))
     return LQRDesign(V=V, weighting=w, A=A, B=B, Q=Q, R=w.R, G=G, f=f, g=g,
-                     lambda_uncontrolled=open_loop[up][order],
-                     lambda_controlled=closed[up][order])
+                     lambda_uncontrolled=lam_u, lambda_controlled=lam_c, unlabelled=unlabelled)

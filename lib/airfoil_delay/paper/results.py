@@ -32,7 +32,9 @@ PAPER_SPEEDS = tuple(range(25, 61))
 
 
 def pair(z):
-    """``[Re z, |Im z|]``: a printed pole pair."""
+    """``[Re z, |Im z|]``: a printed pole pair (None for a mode that is not oscillatory)."""
+    if not np.isfinite(z):
+        return None
     return [float(np.real(z)), float(abs(np.imag(z)))]
 
 

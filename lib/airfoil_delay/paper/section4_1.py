@@ -2,6 +2,8 @@
 (Tables 2 and 3, Figs. 3-5)."""
 import functools
 
+import numpy as np
+
 from .. import reference as ref
 from ..delay import delay_margin_exact
 from ..lqr import design_lqr
@@ -24,8 +26,10 @@ def lqr_row(V, weighting, params, reference):
         G = ref.lqr_gain_hamiltonian(d.A, d.B, d.Q, d.R)
         f, g = G[:, 2:].T, G[:, :2].T
         up = lambda z: z[z.imag > 0]  # noqa: E731 - the labels come from the library
-        lam_u = match_to(lam_u, up(ref.eigenvalues_quartic(V, params)))
-        lam_c = match_to(lam_c, up(ref.closed_loop_quartic(V, f, g, params)))
+        known = np.isfinite(lam_u)  # a mode that is not oscillatory has no label to match
+        lam_u, lam_c = lam_u.copy(), lam_c.copy()
+        lam_u[known] = match_to(lam_u[known], up(ref.eigenvalues_quartic(V, params)))
+        lam_c[known] = match_to(lam_c[known], up(ref.closed_loop_quartic(V, f, g, params)))
     return {"V": float(V), "lambda12_uncontrolled": pair(lam_u[0]), "lambda34_uncontrolled": pair(lam_u[1]),
             "lambda12_controlled": pair(lam_c[0]), "lambda34_controlled": pair(lam_c[1]),
             "f": f.tolist(), "g": g.tolist()}

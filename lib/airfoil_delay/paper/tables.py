@@ -26,7 +26,7 @@ def cell(kind, value, decimals):
         return f"{x:.{decimals}f}" if isinstance(decimals, int) else str(x)
 
     if kind == "pair":
-        return f"{num(value[0])} ± {num(abs(value[1]))}i"
+        return "not oscillatory" if value is None else f"{num(value[0])} ± {num(abs(value[1]))}i"
     if kind == "matrix":
         return "[" + " ; ".join(" ".join(num(x) for x in r) for r in value) + "]"
     if kind == "vector":
