@@ -131,3 +131,18 @@ def test_design_beyond_the_oscillatory_range_labels_what_it_can():
     assert "not oscillatory" in d.note and "V = 70 m/s" in d.note
     assert round(delay_margin_exact(*d.system).tau_c, 5) == 0.01335
     assert design_lqr(30.0).note == "" and not design_lqr(30.0).unlabelled
+
+
+def test_a_weighting_is_accepted_in_every_form_a_user_writes_it():
+    """A case number, a mapping with y_max (as papermill -y gives it), one with Q and R, or a bare Q."""
+    Q1 = LQR_CASES[1].Q
+    by_maxima = design_lqr(30.0, {"name": "mine", "y_max": [0.01, 0.01, math.inf, math.inf]})
+    by_matrix = design_lqr(30.0, {"Q": Q1.tolist(), "R": [[1.0, 0.0], [0.0, 1.0]]})
+    bare = design_lqr(30.0, Q1.tolist())
+    for d in (by_maxima, by_matrix, bare):
+        np.testing.assert_allclose(d.G, design_lqr(30.0, 1).G, rtol=1e-12)
+    assert by_maxima.weighting.name == "mine" and hash(by_maxima.weighting)  # hashable: cached
+    for bad, why in (({"y_max": [1.0] * 4, "Q": Q1.tolist()}, "not both"), ({"ymax": [1.0] * 4}, "takes y_max"),
+                     ({"y_max": [-1.0, 1.0, 1.0, 1.0]}, "y_max"), (7, "Table 7 case"), ({"Q": [[1.0, 2.0]]}, "Q")):
+        with pytest.raises(ValueError, match=why):
+            design_lqr(30.0, bad)

@@ -70,6 +70,7 @@ def test_notebook_declares_its_item(it):
     cells = _cells(nb)
     assert "".join(cells[0]["source"]).splitlines()[0] == f"# {it.title}"
     params = _parameters(nb)
+    assert params.pop("output") == "", "every notebook names the folder of a custom run by output"
     assert list(params) == list(it.setting)
     for k, v in params.items():
         assert type(v) is type(it.setting[k]) and v == it.setting[k], k
@@ -198,3 +199,23 @@ def test_readme_library_example_runs():
     exec(compile(code, "README.md", "exec"), namespace)  # noqa: S102 - our own README
     assert namespace["margin"].method == "pencil" and round(namespace["tau_c"], 6) == 0.027970
     assert namespace["p"].margin().method == "hybrid order 6" and not namespace["run"].paper
+
+
+def test_a_custom_run_beyond_the_paper_writes_one_named_folder(tmp_path, scratch_root):
+    """Notebook 09 to 80 m/s (past the speed where the pair 3,4 stops oscillating) with a custom
+    Q given as a mapping: it completes, and everything it writes is in one folder, with its setting."""
+    before = {p: p.read_bytes() for p in scratch_root.rglob("*") if p.is_file()}
+    run = _papermill(tmp_path, "09_table06_hybrid_lqr_speeds.ipynb", "-p", "V_min", "58", "-p", "V_max", "80",
+                     "-y", "weighting: {name: mine, y_max: [0.02, 0.02, .inf, .inf]}", root=scratch_root)
+    assert run.returncode == 0, run.stderr[-2000:]
+    after = {p: p.read_bytes() for p in scratch_root.rglob("*") if p.is_file()}
+    assert {p: b for p, b in after.items() if p in before} == before, "the paper's outputs are untouched"
+    new = sorted(p.relative_to(scratch_root).as_posix() for p in set(after) - set(before))
+    folder = "build/custom/09_table06_hybrid_lqr_speeds-V_min=58-V_max=80-weighting=mine"
+    assert new == [f"{folder}/{f}" for f in ("setting.json", "table6.json", "table6_quotes.json")], new
+    setting = json.loads((scratch_root / folder / "setting.json").read_text())
+    assert setting["changed"]["weighting"]["name"] == "mine" and setting["setting"]["V_max"] == 80
+    text = (tmp_path / "out.ipynb").read_text(encoding="utf-8")
+    assert f"outputs go to {folder}/" in text and f"saved {folder}/table6.json" in text
+    rows = json.loads((scratch_root / folder / "table6.json").read_text())["rows"]
+    assert [r["V"] for r in rows] == list(range(58, 81)) and all(r["tau_c"] > 0 for r in rows)

@@ -6,6 +6,7 @@ the displacement and velocity gains of Eq. (10), ``G = [g^T f^T]``, each row by 
 """
 import dataclasses
 import math
+from collections.abc import Mapping
 
 import control
 import numpy as np
@@ -50,31 +51,94 @@ def bryson(maxima):
 
 @dataclasses.dataclass(frozen=True)
 class LQRWeighting:
-    """LQR weights by Bryson's rule from desired maxima (Table 7).
+    """LQR weights: by Bryson's rule from desired maxima (Table 7), or given as matrices.
 
     Attributes
     ----------
     name : str
-    y_max : tuple of 4 floats
+    y_max : tuple of floats
         Maxima of ``h`` (m), ``alpha`` (rad), ``h_dot`` (m/s), ``alpha_dot``
-        (rad/s); ``math.inf`` for no weight.
+        (rad/s); ``math.inf`` for no weight. Unused when ``Q_matrix`` is given.
     w_max : tuple of 2 floats
-        Maxima of the two control inputs (1 gives ``R = I``).
+        Maxima of the two control inputs (1 gives ``R = I``). Unused when
+        ``R_matrix`` is given.
+    Q_matrix, R_matrix : tuple of tuples, optional
+        The weights themselves (rows), instead of Bryson's rule.
+
+    Examples
+    --------
+    >>> LQRWeighting.of({"y_max": [0.02, 0.02, math.inf, math.inf]}).Q.diagonal().tolist()
+    [2500.0, 2500.0, 0.0, 0.0]
+    >>> LQRWeighting.of({"Q": [[1, 0], [0, 2]]}).Q.tolist(), LQRWeighting.of(1).name
+    ([[1.0, 0.0], [0.0, 2.0]], 'case 1')
     """
 
     name: str
-    y_max: tuple
+    y_max: tuple = None
     w_max: tuple = (1.0, 1.0)
+    Q_matrix: tuple = None
+    R_matrix: tuple = None
+
+    def __post_init__(self):
+        if (self.y_max is None) == (self.Q_matrix is None):
+            raise ValueError("a weighting needs y_max (Bryson's rule) or Q, not both")
+        for field, value in (("y_max", self.y_max), ("w_max", self.w_max)):
+            if value is not None:
+                object.__setattr__(self, field, tuple(float(x) for x in np.ravel(bryson_maxima(field, value))))
+        for field, kind in (("Q_matrix", "Q"), ("R_matrix", "R")):
+            value = getattr(self, field)
+            if value is not None:
+                M = square_matrix(kind, value)
+                object.__setattr__(self, field, tuple(map(tuple, M.tolist())))
 
     @property
     def Q(self):
         """State weight Q (Eq. 14)."""
-        return bryson(self.y_max)
+        return np.array(self.Q_matrix) if self.Q_matrix is not None else bryson(self.y_max)
 
     @property
     def R(self):
         """Control weight R (Eq. 15)."""
-        return bryson(self.w_max)
+        return np.array(self.R_matrix) if self.R_matrix is not None else bryson(self.w_max)
+
+    @classmethod
+    def of(cls, weighting):
+        """A weighting from what a user may give: a Table 7 case number, an
+        ``LQRWeighting``, a mapping with ``y_max`` (and optionally ``w_max``, ``name``)
+        or with ``Q`` (and optionally ``R``, ``name``), or a bare Q matrix (R = I).
+
+        Raises
+        ------
+        ValueError
+            Naming what is accepted.
+        """
+        if isinstance(weighting, cls):
+            return weighting
+        if isinstance(weighting, (int, np.integer)) and not isinstance(weighting, bool):
+            if int(weighting) in LQR_CASES:
+                return LQR_CASES[int(weighting)]
+        elif isinstance(weighting, Mapping):
+            keys = set(weighting)
+            allowed = {"name", "y_max", "w_max", "Q", "R"}
+            if not keys <= allowed or not keys & {"y_max", "Q"}:
+                raise ValueError(f"a weighting mapping takes y_max (or Q) and optionally w_max (or R) "
+                                 f"and name; got {sorted(keys)}")
+            return cls(str(weighting.get("name", "custom")), y_max=weighting.get("y_max"),
+                       w_max=weighting.get("w_max", (1.0, 1.0)), Q_matrix=weighting.get("Q"),
+                       R_matrix=weighting.get("R"))
+        elif isinstance(weighting, (list, tuple, np.ndarray)) and np.ndim(weighting) == 2:
+            return cls("custom Q", Q_matrix=weighting)
+        raise ValueError(f"weighting must be a Table 7 case in {sorted(LQR_CASES)}, an LQRWeighting, "
+                         f"a mapping with y_max or Q, or a Q matrix; got {weighting!r}")
+
+
+def bryson_maxima(name, value):
+    """Validated Bryson maxima (``bryson`` checks them; this names the field)."""
+    try:
+        bryson(value)
+    except ValueError as err:
+        raise ValueError(f"{name}: {err}") from None
+    return np.asarray(value, dtype=float)
 
 
 _INF = math.inf
@@ -85,15 +149,6 @@ LQR_CASES = {
     3: LQRWeighting("case 3", (0.001, 0.001, _INF, _INF)),
     4: LQRWeighting("case 4", (0.01, 0.01, 0.1, 0.1)),
 }
-
-
-def _weighting(weighting):
-    if isinstance(weighting, LQRWeighting):
-        return weighting
-    if weighting in LQR_CASES:
-        return LQR_CASES[weighting]
-    raise ValueError(f"weighting must be an LQRWeighting or a Table 7 case in "
-                     f"{sorted(LQR_CASES)}, got {weighting!r}")
 
 
 def lqr_gain(A, B, Q, R):
@@ -277,8 +332,9 @@ def design_lqr(V, weighting=1, params=None, aero="quasi-steady"):
     ----------
     V : float
         Flow speed, m/s (>= 0).
-    weighting : int or LQRWeighting, optional
-        A Table 7 case number (1 by default) or custom weights.
+    weighting : int, LQRWeighting, mapping or Q matrix, optional
+        A Table 7 case number (1 by default) or custom weights
+        (:meth:`LQRWeighting.of`: ``{"y_max": [...]}``, ``{"Q": ..., "R": ...}``, a Q).
     params : AirfoilParameters, optional
     aero : str, optional
         The aerodynamic model (:func:`airfoil_delay.model.state_space`). States
@@ -295,7 +351,7 @@ def design_lqr(V, weighting=1, params=None, aero="quasi-steady"):
     np.complex128(-6.46+27.95j)
     """
     V = finite_scalar("V", V, low=0.0)
-    w = _weighting(weighting)
+    w = LQRWeighting.of(weighting)
     A, B = state_space(V, params, aero)
     n, q = A.shape[0], w.Q.shape[0]
     if q > n:

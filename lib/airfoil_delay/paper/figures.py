@@ -74,7 +74,7 @@ def fingerprint(fig, digits=4):
     return h.hexdigest()[:12]
 
 
-def save(fig, name, paper_setting=True, setting=None):
+def save(fig, name, paper_setting=True, setting=None, folder=None):
     """Save ``fig`` as ``<name>.png`` in figures/ (or build/custom/ for other settings).
 
     The file is written to a temporary name and renamed, so that an interrupted run
@@ -85,7 +85,7 @@ def save(fig, name, paper_setting=True, setting=None):
     SavedFigure
         The path written, relative to the project root (a str), with ``.fingerprint``.
     """
-    path = output_dir("figures", paper_setting, {"figure": name, **(setting or {})}) / f"{name}.png"
+    path = output_dir("figures", paper_setting, {"figure": name, **(setting or {})}, folder) / f"{name}.png"
     tmp = path.with_name(f".{name}.tmp.png")
     with matplotlib.rc_context(_STYLE):
         fig.savefig(tmp, metadata={"Software": None})

@@ -10,11 +10,13 @@ decides whether its setting is the paper's.
 import copy
 import dataclasses
 import functools
+import hashlib
 import inspect
 import json
+import re
 
 from .figures import save as save_figure
-from .paths import output_dir, relative, write_atomic
+from .paths import custom_dir, output_dir, relative, write_atomic
 from .results import Result, round_sig, same_setting
 
 __all__ = ["Item", "Rows", "Run", "KINDS"]
@@ -160,15 +162,46 @@ class Run:
     item: Item
     values: dict
     paper: bool
+    output: str = ""
+
+    def changed(self):
+        """``{name: value}`` of the parameters that differ from the paper's."""
+        defaults = self.item.setting
+        return {k: self.values[k] for k in defaults
+                if not same_setting({k: self.values[k]}, {k: defaults[k]})}
+
+    @functools.cached_property
+    def folder_name(self):
+        """The run's folder under ``build/custom``: ``output`` if given, else the notebook's
+        name and the changed parameters (``09_table06_hybrid_lqr_speeds-V_max=80``)."""
+        if self.output:
+            return self.output
+        parts = [f"{k}={_short(v)}" for k, v in self.changed().items()]
+        name = re.sub(r"[^A-Za-z0-9._=+,-]", "_", "-".join([self.item.notebook.removesuffix(".ipynb"), *parts]))
+        if len(name) > 100:
+            text = json.dumps(self.changed(), sort_keys=True, default=str)
+            name = name[:88] + "-" + hashlib.sha256(text.encode()).hexdigest()[:10]
+        return name
+
+    @property
+    def folder(self):
+        """Where a run off the paper's setting writes everything (None for the paper's):
+        ``build/custom/<folder_name>/``, with ``setting.json`` saying what was run."""
+        if self.paper:
+            return None
+        folder = custom_dir(self.folder_name)
+        record = {"item": self.item.id, "notebook": self.item.notebook, "changed": self.changed(),
+                  "setting": self.values, "paper_setting": self.item.setting}
+        write_atomic(folder / "setting.json", json.dumps(record, indent=1, default=str) + "\n")
+        return folder
 
     def __str__(self):
         if self.paper:
             return "The paper's setting: outputs go to figures/ and data/computed/."
         defaults = self.item.setting
-        changed = ", ".join(f"{k} = {self.values[k]!r} (paper: {defaults[k]!r})"
-                            for k in defaults if not same_setting({k: self.values[k]}, {k: defaults[k]}))
-        return (f"Not the paper's setting ({changed}): outputs go to build/custom/, and the "
-                "text of this notebook describes the paper's setting only.")
+        changed = ", ".join(f"{k} = {v!r} (paper: {defaults[k]!r})" for k, v in self.changed().items())
+        return (f"Not the paper's setting ({changed}): outputs go to build/custom/{self.folder_name}/, "
+                "with setting.json; the text of this notebook describes the paper's setting only.")
 
     @functools.cached_property
     def data(self):
@@ -197,7 +230,10 @@ class Run:
         if reference and not spec.has_reference:
             raise ValueError(f"{result_id} has no independent method to recompute it by")
         paper = self.paper and not reference and same_setting(setting, defaults)
-        return _result(result_id, spec, setting, paper, reference)
+        result = _result(result_id, spec, setting, paper, reference)
+        if not paper:
+            result.folder = self.folder
+        return result
 
     def figure(self, name=None):
         """Draw the item's figure ``name`` (default: its first) and save it (PNG);
@@ -206,14 +242,14 @@ class Run:
         name = next(iter(figures)) if name is None and figures else name
         if name not in figures:
             raise ValueError(f"{self.item.id} draws {', '.join(figures) or 'no figure'}, not {name!r}")
-        return save_figure(figures[name](self), name, self.paper, self.values)
+        return save_figure(figures[name](self), name, self.paper, self.values, self.folder)
 
     def save(self):
         """Save every result (``<result id>.json``) and the item's own numbers
         (``<id>.json``); return the paths written, relative to the project root."""
         paths = [self.result(rid).save() for rid in self.item.results]
         if self.item.numbers is not None:
-            folder = output_dir("computed", self.paper, {"id": self.item.id, **self.values})
+            folder = output_dir("computed", self.paper, {"id": self.item.id, **self.values}, self.folder)
             body = {"id": self.item.id, "setting": round_sig(self.item.setting if self.paper else self.values),
                     "paper_setting": self.paper, "rows": round_sig(self.item.numbers(self))}
             paths.append(relative(write_atomic(folder / f"{self.item.id}.json",
@@ -226,6 +262,19 @@ class Run:
             raise ValueError(f"{self.item.id} prints {', '.join(self.item.texts) or 'nothing'}, "
                              f"not {name!r}")
         return self.item.texts[name](self)
+
+
+def _short(value):
+    """A parameter value as a short piece of a folder name."""
+    if isinstance(value, dict):
+        if "name" in value:
+            return str(value["name"])
+        return ",".join(f"{k}={_short(v)}" for k, v in value.items()) or "default"
+    if isinstance(value, (list, tuple)):
+        return ",".join(_short(v) for v in value)
+    if isinstance(value, float):
+        return f"{value:g}"
+    return str(value)
 
 
 @functools.lru_cache(maxsize=256)

@@ -8,10 +8,11 @@ package was installed from.
 import hashlib
 import json
 import os
+import re
 from pathlib import Path
 
 __all__ = ["project_root", "published_dir", "computed_dir", "figures_dir", "errata_path",
-           "output_dir", "relative", "absolute", "write_atomic"]
+           "custom_dir", "output_dir", "relative", "absolute", "write_atomic"]
 
 
 def _is_root(path):
@@ -57,11 +58,26 @@ def figures_dir():
     return project_root() / "figures"
 
 
-def output_dir(kind, paper_setting=True, setting=None):
+def custom_dir(name):
+    """``build/custom/<name>/``: the one folder of a run off the paper's setting.
+
+    ``name`` must be a plain folder name (letters, digits, ``._=+-``), so that it cannot
+    point outside ``build/custom``.
+    """
+    if not isinstance(name, str) or not re.fullmatch(r"[A-Za-z0-9._=+,-]{1,120}", name) or name in (".", ".."):
+        raise ValueError(f"output must be a folder name of 1-120 letters, digits or ._=+,- ; got {name!r}")
+    path = project_root() / "build" / "custom" / name
+    path.mkdir(parents=True, exist_ok=True)
+    return path
+
+
+def output_dir(kind, paper_setting=True, setting=None, folder=None):
     """Folder for an output: the paper's folders, or a separate one for other settings.
 
     A rerun with other parameters (papermill ``-p``) must not overwrite the paper's
-    figures and data, so it writes to ``build/custom/<hash of the setting>/``.
+    figures and data: it writes to ``folder`` (a run's own, see
+    :meth:`airfoil_delay.paper.items.Run.folder`) or, called from the library without one,
+    to ``build/custom/<what>-<hash of the setting>/``.
 
     Parameters
     ----------
@@ -69,15 +85,20 @@ def output_dir(kind, paper_setting=True, setting=None):
     paper_setting : bool
     setting : dict, optional
         The parameters of the run (JSON-serialisable), naming the custom folder.
+    folder : path, optional
+        The run's folder, used as it is for any setting other than the paper's.
     """
     if kind not in ("figures", "computed"):
         raise ValueError(f"kind must be 'figures' or 'computed', got {kind!r}")
     if paper_setting:
         path = figures_dir() if kind == "figures" else computed_dir()
+    elif folder is not None:
+        path = Path(folder)
     else:
         text = json.dumps(setting or {}, sort_keys=True, default=str)
         tag = hashlib.sha256(text.encode()).hexdigest()[:10]
-        path = project_root() / "build" / "custom" / tag / kind
+        what = str((setting or {}).get("id") or (setting or {}).get("figure") or kind)
+        path = custom_dir(re.sub(r"[^A-Za-z0-9._=+,-]", "_", what)[:60] + "-" + tag)
     path.mkdir(parents=True, exist_ok=True)
     return path
 

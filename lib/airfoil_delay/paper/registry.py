@@ -98,13 +98,16 @@ def parameters(namespace):
             and isinstance(v, _LITERAL)}
 
 
-def run(item_id, **setting):
+def run(item_id, output="", **setting):
     """A :class:`Run` of one item; parameters not given take the paper's values.
 
     Parameters
     ----------
     item_id : str
         An id of :data:`ITEMS`.
+    output : str, optional
+        For a run off the paper's setting: the name of its folder under
+        ``build/custom`` (default: the notebook's name and the changed parameters).
     **setting
         The item's parameters (those of its notebook's parameters cell); an unknown
         one is an error (papermill itself only warns about a misspelt ``-p``).
@@ -130,7 +133,7 @@ def run(item_id, **setting):
         raise ValueError(f"unknown parameter{'s' if len(unknown) > 1 else ''} {', '.join(unknown)}: "
                          f"{it.notebook} takes {', '.join(it.setting)}")
     values = {**it.setting, **setting}
-    return Run(it, values, same_setting(values, it.setting))
+    return Run(it, values, same_setting(values, it.setting), output)
 
 
 def reproduce(result_id, reference=False, **setting):

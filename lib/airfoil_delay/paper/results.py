@@ -133,6 +133,8 @@ class Result:
     same_quantity_reference : bool
         Whether the ``reference=True`` rows hold the same quantities by other methods
         (else they hold the exact delay margin beside a prediction).
+    folder : path, optional
+        Where :meth:`save` writes when the setting is not the paper's (a run's folder).
     """
 
     id: str
@@ -144,6 +146,7 @@ class Result:
     func: object = None
     quote_group: str = None
     same_quantity_reference: bool = False
+    folder: object = None
 
     def meta(self):
         return load_table(self.table)
@@ -212,7 +215,7 @@ class Result:
 
     def save(self):
         """Write ``<id>.json`` in data/computed (paper setting) or build/custom/; return its path."""
-        folder = output_dir("computed", self.paper_setting, {"id": self.id, **self.setting})
+        folder = output_dir("computed", self.paper_setting, {"id": self.id, **self.setting}, self.folder)
         path = folder / f"{self.id}.json"
         # The paper's setting is saved in one form (30 and 30.0, {} and {"m": 2.049} alike),
         # so that every run of it writes the same bytes.

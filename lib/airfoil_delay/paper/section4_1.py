@@ -6,7 +6,7 @@ import numpy as np
 
 from .. import reference as ref
 from ..delay import delay_margin_exact
-from ..lqr import design_lqr
+from ..lqr import LQRWeighting, design_lqr
 from ..taylor import taylor_critical_delay
 from ..tracking import match_to
 from . import figures, studies
@@ -54,7 +54,8 @@ def table3(V=30.0, weighting=1, airfoil=None, orders=(3, 4, 5, 6), eps=1e-2,
            d_omega=PAPER_D_OMEGA["table3"], reading="paper", reference=False):
     """Table 3: the hybrid prediction for each Taylor order at one speed (Sec. 4.1)."""
     p = params_of(airfoil)
-    return [{**hybrid_row(float(V), weighting, p, int(k), eps, d_omega, reading, reference),
+    w = LQRWeighting.of(weighting)  # hashable, for the cache
+    return [{**hybrid_row(float(V), w, p, int(k), eps, d_omega, reading, reference),
              "order": int(k)} for k in orders]
 
 

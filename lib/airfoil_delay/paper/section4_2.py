@@ -5,7 +5,7 @@ import math
 import numpy as np
 
 from .._progress import progress
-from ..lqr import LQR_CASES, design_lqr
+from ..lqr import LQR_CASES, LQRWeighting, design_lqr
 from . import figures, studies
 from .grid import PAPER_D_OMEGA
 from .items import Item, Rows
@@ -42,7 +42,7 @@ def table6(speeds=PAPER_SPEEDS, weighting=1, airfoil=None, eps=1e-2,
     p = params_of(airfoil)
     rows = []
     for V in progress(list(speeds), "Table 6"):
-        row = hybrid_row(float(V), weighting, p, None, eps, d_omega, reading, reference)
+        row = hybrid_row(float(V), LQRWeighting.of(weighting), p, None, eps, d_omega, reading, reference)
         rows.append({"V": float(V), **row})
     return rows
 
