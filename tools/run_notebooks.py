@@ -26,6 +26,9 @@ import papermill as pm
 from airfoil_delay.paper.paths import computed_dir
 
 KERNEL = "airfoil-delay"
+#: The kernel's own log (its transport, its start-up) is not the reader's concern: only
+#: its errors reach the terminal; what the notebooks print and warn is unaffected.
+KERNEL_ARGUMENTS = ["--IPKernelApp.log_level=ERROR"]
 
 
 def strip_run_metadata(path):
@@ -58,7 +61,7 @@ def main(argv=None):
         print(f"[{i}/{total}] {nb} ...", end=" ", flush=True)
         try:
             pm.execute_notebook(str(nb), str(tmp), kernel_name=KERNEL, cwd=str(nb.parent),
-                                progress_bar=False, log_output=False)
+                                progress_bar=False, log_output=False, extra_arguments=KERNEL_ARGUMENTS)
         except KeyboardInterrupt:
             tmp.unlink(missing_ok=True)
             print(f"interrupted: {nb} and the notebooks after it did not run", file=sys.stderr)
