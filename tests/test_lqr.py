@@ -1,8 +1,10 @@
 import math
 
+import control
 import numpy as np
 import pytest
 from airfoil_delay import (
+    DelaySystem,
     LQR_CASES,
     LQRWeighting,
     associate_poles,
@@ -12,6 +14,7 @@ from airfoil_delay import (
     design_lqr,
     join_gain,
     lqr_gain,
+    paper_poles,
     reference,
     split_gain,
     state_space,
@@ -146,3 +149,17 @@ def test_a_weighting_is_accepted_in_every_form_a_user_writes_it():
                      ({"y_max": [-1.0, 1.0, 1.0, 1.0]}, "y_max"), (7, "Table 7 case"), ({"Q": [[1.0, 2.0]]}, "Q")):
         with pytest.raises(ValueError, match=why):
             design_lqr(30.0, bad)
+
+
+def test_python_control_views_and_why_control_place_is_not_used():
+    """A python-control user goes on with control's tools; control.place (Tits-Yang) finds one
+    solution only, in the family V- (tau_c = 0.0090 s), as robust_place's docstring says."""
+    d = design_lqr(30.0)
+    assert d.plant.state_labels == ["h", "alpha", "h_dot", "alpha_dot"] and d.plant.input_labels == ["u_h", "u_alpha"]
+    np.testing.assert_allclose(np.sort_complex(control.poles(d.closed_loop)),
+                               np.sort_complex(np.linalg.eigvals(d.A - d.B @ d.G)), rtol=1e-10)
+    G_ctrl, _, _ = control.lqr(d.plant, d.Q, d.R)
+    np.testing.assert_allclose(G_ctrl, d.G, rtol=1e-10)
+    A, B = state_space(30.0)
+    m = delay_margin_exact(*DelaySystem.closed_loop(A, B, control.place(A, B, paper_poles(A))))
+    assert round(m.tau_c, 4) == 0.0090 and m.omega_c < abs(paper_poles(A)[0].imag)

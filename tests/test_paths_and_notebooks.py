@@ -219,3 +219,16 @@ def test_a_custom_run_beyond_the_paper_writes_one_named_folder(tmp_path, scratch
     assert f"outputs go to {folder}/" in text and f"saved {folder}/table6.json" in text
     rows = json.loads((scratch_root / folder / "table6.json").read_text())["rows"]
     assert [r["V"] for r in rows] == list(range(58, 81)) and all(r["tau_c"] > 0 for r in rows)
+
+
+def test_citation_and_binder_point_at_the_paper_and_the_pins():
+    yaml = pytest.importorskip("yaml")
+    cff = yaml.safe_load((ROOT / "CITATION.cff").read_text(encoding="utf-8"))
+    assert cff["cff-version"] == "1.2.0" and cff["preferred-citation"]["doi"] == "10.1016/j.euromechsol.2021.104465"
+    assert cff["preferred-citation"]["doi"] in (ROOT / "README.md").read_text(encoding="utf-8")
+    lines = [ln.strip() for ln in (ROOT / "binder" / "requirements.txt").read_text().splitlines()
+             if ln.strip() and not ln.startswith("#")]
+    assert lines == ["-r ../environment.txt"], "Binder uses the same pins as make"
+    kernel = {json.loads(nb.read_text(encoding="utf-8"))["metadata"]["kernelspec"]["name"] for nb in NOTEBOOKS}
+    post = (ROOT / "binder" / "postBuild").read_text()
+    assert kernel == {"airfoil-delay"} and "--name airfoil-delay" in post and os.access(ROOT / "binder" / "postBuild", os.X_OK)

@@ -272,6 +272,22 @@ def associate_poles(A, B, G, steps=400):
     return path[0], path[-1]
 
 
+#: Names of the paper's states and inputs, for python-control.
+STATE_NAMES = ("h", "alpha", "h_dot", "alpha_dot")
+INPUT_NAMES = ("u_h", "u_alpha")
+
+
+def _state_space_view(A, B):
+    """``control.StateSpace(A, B, I, 0)`` with the paper's names where the sizes are its own."""
+    n, m = B.shape
+    names = {}
+    if n == len(STATE_NAMES):
+        names.update(states=list(STATE_NAMES), outputs=list(STATE_NAMES))
+    if m == len(INPUT_NAMES):
+        names["inputs"] = list(INPUT_NAMES)
+    return control.ss(A, B, np.eye(n), np.zeros((n, m)), **names)
+
+
 @dataclasses.dataclass(frozen=True)
 class LQRDesign:
     """An LQR controller at one speed, with the quantities Tables 2, 4 and 5 print.
@@ -320,6 +336,16 @@ class LQRDesign:
                 f"poles {poles} have no pair label (nan in lambda_uncontrolled/lambda_controlled)")
 
     @property
+    def plant(self):
+        """The uncontrolled plant as a ``control.StateSpace`` (outputs: the full state)."""
+        return _state_space_view(self.A, self.B)
+
+    @property
+    def closed_loop(self):
+        """The loop without delay, ``x' = (A - B G) x + B v``, as a ``control.StateSpace``."""
+        return _state_space_view(self.A - self.B @ self.G, self.B)
+
+    @property
     def system(self):
         """The loop with delay, ``u = -G y(t - tau)``: a :class:`DelaySystem` (A0 = A, A1 = -B G)."""
         return DelaySystem.closed_loop(self.A, self.B, self.G)
@@ -349,6 +375,9 @@ def design_lqr(V, weighting=1, params=None, aero="quasi-steady"):
     >>> d = design_lqr(30.0)
     >>> np.round(d.lambda_controlled[0], 2)
     np.complex128(-6.46+27.95j)
+    >>> import control
+    >>> bool(np.all(control.poles(d.closed_loop).real < 0)), d.plant.ninputs
+    (True, 2)
     """
     V = finite_scalar("V", V, low=0.0)
     w = LQRWeighting.of(weighting)

@@ -228,6 +228,16 @@ def robust_place(A, B, poles, sweeps=5, rotate=None):
 
     See :func:`place_knv0` for the parameters and :class:`Placement` for the
     eigenvectors and the robustness measure.
+
+    Notes
+    -----
+    ``control.place`` (and ``scipy.signal.place_poles``) use the method of Tits and
+    Yang, which converges to one robust solution: at V = 30 m/s with the poles of
+    Eq. (16) its gain has tau_c = 0.0090 s, omega_c = 27.10 rad/s (Delta omega_c < 0,
+    the family V-). The paper used MATLAB's ``place``, KNV method 0 with 5 sweeps,
+    whose result depends on the arbitrary null-space bases and falls in either of
+    two families (tau_c about 0.018 s or 0.008 s, Sec. 4.3); only this implementation
+    reproduces that behaviour, hence its use here.
     """
     return place_knv0(A, B, poles, sweeps, rotate).G
 
