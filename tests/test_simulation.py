@@ -84,3 +84,26 @@ def test_rightmost_root_sign_brackets_tau_c():
     A0, A1 = design_lqr(30.0).system
     tau = delay_margin_exact(A0, A1)[0]
     assert dde_roots(A0, A1, 0.99 * tau)[0].real < 0 < dde_roots(A0, A1, 1.01 * tau)[0].real
+
+
+def test_control_effort_is_the_delayed_feedback():
+    """u(t) = -G y(t - tau) from the dense output: it matches the sampled response read at
+    t - tau (interpolated on a fine grid), and is zero before tau (zero history)."""
+    d = design_lqr(30.0)
+    tau = 0.5 * delay_margin_exact(*d.system).tau_c
+    s = simulate(*d.system, tau, 0.2, G=d.G, dt=0.0001)
+    assert s.u.shape == (s.t.size, 2)
+    later = s.t > tau
+    lagged = np.array([np.interp(s.t[later] - tau, s.t, s.y[:, j]) for j in range(4)]).T
+    np.testing.assert_allclose(s.u[later], -lagged @ d.G.T, rtol=1e-4, atol=1e-6 * np.abs(s.u).max())
+    np.testing.assert_allclose(s.u[~later], 0.0)
+    with pytest.raises(ValueError, match="G must have 4 columns"):
+        simulate(*d.system, tau, 0.2, G=np.ones((2, 3)))
+
+
+def test_dde_roots_order_positive_frequency_first():
+    A0, A1 = design_lqr(30.0).system
+    for tau in (0.0, 0.01, 0.03):
+        r = dde_roots(A0, A1, tau, n_roots=4)
+        assert np.all(np.diff(r.real) <= 1e-9 * np.abs(r).max())
+        assert r[0].imag > 0 and r[1] == pytest.approx(np.conj(r[0]), rel=1e-8)

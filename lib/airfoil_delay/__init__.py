@@ -35,7 +35,8 @@ from .model import (
 )
 from .parameters import AirfoilParameters
 from .placement import correlation, paper_poles, place_knv0, robust_place
-from .simulation import simulate
+from .simulation import Simulation, measure_oscillation, simulate
+from .spectrum import dde_roots
 from .system import DelayMargin, DelaySystem, uncontrollable_mode
 from .tracking import track_eigenvalues
 
@@ -49,4 +50,5 @@ __all__ = [
     "join_gain", "LQRDesign", "design_lqr", "closed_loop_poles", "associate_poles",
     "track_eigenvalues", "robust_place", "place_knv0", "paper_poles", "placement_families",
     "correlation", "delay_margin_exact", "frequency_sweep", "critical_delay_hybrid", "simulate",
+    "Simulation", "measure_oscillation", "dde_roots",
 ]

@@ -35,6 +35,9 @@ class Simulation:
     tau : float
     rtol, atol : float
         Tolerances of the integrator.
+    u : (N, m) ndarray or None
+        The control effort ``u(t) = -G y(t - tau)`` when the gain ``G`` was given
+        (the delayed state from the integrator's dense output, not interpolated).
     """
 
     t: np.ndarray
@@ -42,6 +45,7 @@ class Simulation:
     tau: float
     rtol: float
     atol: float
+    u: np.ndarray = None
 
 
 #: Largest number of delay intervals ``t_end / tau`` integrated (one DOP853 run each).
@@ -56,7 +60,7 @@ def default_y0(n, displacements=None):
     return y0
 
 
-def simulate(A0, A1, tau, t_end, y0=None, dt=None, history=None, rtol=1e-10, atol=1e-14):
+def simulate(A0, A1, tau, t_end, y0=None, dt=None, history=None, rtol=1e-10, atol=1e-14, G=None):
     """Integrate the linear delay equation from ``t = 0`` to ``t_end``.
 
     Parameters
@@ -75,6 +79,9 @@ def simulate(A0, A1, tau, t_end, y0=None, dt=None, history=None, rtol=1e-10, ato
         constant; by default zero (the disturbance appears at t = 0).
     rtol, atol : float, optional
         Tolerances of DOP853 on every interval.
+    G : (m, n) array_like, optional
+        The feedback gain of the loop (``A1 = -B G``): the result then holds the
+        control effort ``u(t) = -G y(t - tau)``.
 
     Returns
     -------
@@ -92,6 +99,9 @@ def simulate(A0, A1, tau, t_end, y0=None, dt=None, history=None, rtol=1e-10, ato
     >>> s = simulate([[0.0]], [[-1.0]], 1.0, 3.0, y0=[1.0], history=[1.0], dt=0.5)
     >>> round(float(s.y[-1, 0]), 10)          # x' = -x(t - 1), x = 1 for t <= 0: -1/6
     -0.1666666667
+    >>> s = simulate([[0.0]], [[-1.0]], 1.0, 3.0, y0=[1.0], history=[1.0], dt=0.5, G=[[1.0]])
+    >>> s.u[:3, 0].tolist()                   # u = -G x(t - 1): the history, then 1 - t
+    [-1.0, -1.0, -1.0]
     """
     A0, A1 = DelaySystem(A0, A1, require_stable=False)
     n = A0.shape[0]
@@ -122,28 +132,48 @@ def simulate(A0, A1, tau, t_end, y0=None, dt=None, history=None, rtol=1e-10, ato
         if h.shape != (n,):
             raise ValueError(f"history must have {n} entries, got {h.shape[0]}")
         past = lambda t: h  # noqa: E731
+    if G is not None:
+        G = finite_array("G", G, ndim=2)
+        if G.shape[1] != n:
+            raise ValueError(f"G must have {n} columns (one per state), got shape {G.shape}")
     t_out = np.arange(0.0, t_end + dt / 2, dt)
     y_out = np.empty((t_out.size, n))
 
     # A response decaying into the subnormals makes DOP853's error norm 0/0 (harmless:
     # the step is accepted); the result is checked for finiteness below instead.
     with np.errstate(invalid="ignore", divide="ignore", under="ignore"):
-        y_out = _integrate(A0, A1, tau, t_end, y0, past, t_out, y_out, rtol, atol)
+        y_out, pieces = _integrate(A0, A1, tau, t_end, y0, past, t_out, y_out, rtol, atol,
+                                   keep=G is not None)
     if not np.all(np.isfinite(y_out)):
         raise ValueError("the response overflowed (it grows faster than floating point can hold): "
                          "shorten t_end")
-    return Simulation(t_out, y_out, tau, rtol, atol)
+    u = None
+    if G is not None:
+        lagged = y_out if tau == 0 else np.array([_state_at(t - tau, pieces, past) for t in t_out])
+        u = -lagged @ G.T
+    return Simulation(t_out, y_out, tau, rtol, atol, u)
 
 
-def _integrate(A0, A1, tau, t_end, y0, past, t_out, y_out, rtol, atol):
+def _state_at(t, pieces, past):
+    """y(t) from the history (t < 0) or the dense output of the interval holding t."""
+    if t < 0:
+        return past(t)
+    for start, stop, dense in pieces:
+        if start <= t <= stop:
+            return dense(t)
+    return pieces[-1][2](t)
+
+
+def _integrate(A0, A1, tau, t_end, y0, past, t_out, y_out, rtol, atol, keep=False):
     """The method of steps: one DOP853 run per delay interval, the previous run's dense
-    output giving the delayed term."""
+    output giving the delayed term; ``keep`` returns every interval's dense output too."""
     if tau == 0:
         sol = solve_ivp(lambda t, y: (A0 + A1) @ y, (0.0, t_end), y0, method="DOP853",
                         t_eval=t_out, rtol=rtol, atol=atol)
-        return sol.y.T
+        return sol.y.T, []
 
     start, y, k = 0.0, y0, 0
+    pieces = []  # (start, stop, dense output) of every interval
     previous = None  # dense output of the previous interval: the delayed term
     while start < t_end:
         stop = min((k + 1) * tau, t_end)
@@ -161,11 +191,13 @@ def _integrate(A0, A1, tau, t_end, y0, past, t_out, y_out, rtol, atol):
                    "underflows: shorten t_end" if size < 1e-100 else sol.message)
             raise ValueError(f"integration failed on [{start:g}, {stop:g}] s: {why}")
         previous = sol.sol
+        if keep:
+            pieces.append((start, stop, sol.sol))
         inside = (t_out >= start) & (t_out <= stop)
         if inside.any():  # a delay shorter than the output step has intervals without samples
             y_out[inside] = sol.sol(t_out[inside]).T
         start, y, k = stop, sol.y[:, -1], k + 1
-    return y_out
+    return y_out, pieces
 
 
 @dataclasses.dataclass(frozen=True)

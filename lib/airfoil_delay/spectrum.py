@@ -75,7 +75,8 @@ def dde_roots(A0, A1, tau, n_roots=None, N=24, polish=True):
     Returns
     -------
     ndarray
-        ``n_roots`` roots, by decreasing real part.
+        ``n_roots`` roots, by decreasing real part; of a conjugate pair, the one of
+        positive imaginary part first.
 
     Examples
     --------
@@ -98,10 +99,21 @@ def dde_roots(A0, A1, tau, n_roots=None, N=24, polish=True):
         G[:n, :n] = A0
         G[:n, -n:] = A1
         roots = np.linalg.eigvals(G)
-    roots = roots[np.argsort(-roots.real)][:n_roots]
+    roots = _ordered(roots)[:n_roots]
     if polish and tau > 0:
-        roots = np.array([_newton_root(A0, A1, tau, s) for s in roots])
-        roots = roots[np.argsort(-roots.real)]
+        roots = _ordered(np.array([_newton_root(A0, A1, tau, s) for s in roots]))
+    return roots
+
+
+def _ordered(roots):
+    """By decreasing real part; the two roots of a conjugate pair (equal real parts to
+    rounding) with the positive imaginary part first."""
+    roots = roots[np.argsort(-roots.real, kind="stable")]
+    scale = max(1.0, float(np.abs(roots).max())) if roots.size else 1.0
+    for k in range(roots.size - 1):
+        a, b = roots[k], roots[k + 1]
+        if a.imag < 0 < b.imag and abs(a - np.conj(b)) <= 1e-8 * scale:
+            roots[k], roots[k + 1] = b, a
     return roots
 
 

@@ -15,7 +15,7 @@ from matplotlib.figure import Figure
 from .paths import absolute, output_dir, relative
 
 __all__ = ["style", "new_figure", "save", "SavedFigure", "fingerprint", "absolute", "STABLE",
-           "UNSTABLE", "PUBLISHED", "fig2"]
+           "UNSTABLE", "PUBLISHED", "response", "response_panel", "fig2"]
 
 STABLE, UNSTABLE, PUBLISHED = "tab:green", "tab:red", "black"
 
@@ -282,12 +282,40 @@ def fig6(data):
     return fig
 
 
-def _response_panel(ax, sim, label):
+def response_panel(ax, sim, label):
+    """Draw one response of the airfoil (h in mm, alpha in mrad) on ``ax``, titled ``label``."""
     ax.plot(sim.t, 1e3 * sim.y[:, 0], lw=0.8, color="tab:blue", label=r"$h$ (mm)")
     ax.plot(sim.t, 1e3 * sim.y[:, 1], lw=0.8, color="tab:orange", label=r"$\alpha$ (mrad)")
     ax.set_xlabel("time t (s)")
     ax.set_ylabel(r"$h$ (mm), $\alpha$ (mrad)")
     ax.set_title(label)
+
+
+def response(sim, title=None):
+    """A figure of one :class:`~airfoil_delay.simulation.Simulation` of the airfoil: h and
+    alpha, and beside them the control effort u(t) when the simulation holds it.
+
+    Examples
+    --------
+    >>> from airfoil_delay import design_lqr, simulate
+    >>> d = design_lqr(30.0)
+    >>> fig = response(simulate(*d.system, 0.02, 1.0, G=d.G), "V = 30 m/s, tau = 0.02 s")
+    >>> len(fig.axes)
+    2
+    """
+    with style():
+        fig, axes = new_figure(ncols=1 if sim.u is None else 2, width=7.0, height=2.8)
+        response_panel(axes[0, 0], sim, title or f"tau = {sim.tau:.5f} s")
+        axes[0, 0].legend(loc="upper right", fontsize=7)
+        if sim.u is not None:
+            ax = axes[0, 1]
+            for j in range(sim.u.shape[1]):
+                ax.plot(sim.t, sim.u[:, j], lw=0.8, label=f"$u_{j + 1}$")
+            ax.set_xlabel("time t (s)")
+            ax.set_ylabel("control effort u (acceleration units)")
+            ax.set_title(r"$u(t) = -G\,y(t - \tau)$")
+            ax.legend(loc="upper right", fontsize=7)
+    return fig
 
 
 def fig4(data, names=("(a)", "(b)"), suptitle=None):
@@ -305,7 +333,7 @@ def _fig4_panels(ax_a, ax_b, data, names):
     for ax, sim, meas, root, name, sign in (
             (ax_a, data.below, data.measured_below, data.root_below, names[0], "-"),
             (ax_b, data.above, data.measured_above, data.root_above, names[1], "+")):
-        _response_panel(ax, sim, fr"{name} $\tau = \tau_c(1 {sign} \chi)$ = {sim.tau:.5f} s")
+        response_panel(ax, sim, fr"{name} $\tau = \tau_c(1 {sign} \chi)$ = {sim.tau:.5f} s")
         ax.text(0.02, 0.03, f"measured: {meas.sigma:+.3f} 1/s, {meas.omega:.2f} rad/s\n"
                 f"rightmost root: {root.real:+.3f} 1/s, {root.imag:.2f} rad/s",
                 transform=ax.transAxes, fontsize=7, va="bottom")
