@@ -44,7 +44,7 @@ errata: $(STAMP)
 	$(BIN)/python -m airfoil_delay.paper.errata
 
 clean:
-	rm -rf build figures/*.png data/computed/*.json data/computed/reproduction.md
+	rm -rf build figures/*.png figures/*.pdf data/computed/*.json data/computed/reproduction.md
 
 distclean: clean
 	rm -rf $(VENV)

@@ -1,4 +1,6 @@
 """Figures: a fingerprint of what they plot, so that a changed figure fails nbval."""
+from pathlib import Path
+
 import numpy as np
 from airfoil_delay.paper import figures
 
@@ -27,3 +29,19 @@ def test_save_is_atomic_and_returns_the_fingerprint(tmp_path, monkeypatch):
     assert path == "demo.png" and path.fingerprint == figures.fingerprint(fig)
     assert (tmp_path / "demo.png").read_bytes()[:4] == b"\x89PNG"
     assert not list(tmp_path.glob(".*tmp*"))
+
+
+def test_every_figure_is_also_a_reproducible_vector_pdf(tmp_path, monkeypatch):
+    monkeypatch.setattr(figures, "output_dir", lambda *a, **k: tmp_path)
+    monkeypatch.setattr(figures, "relative", lambda p: p.name)
+    figures.save(_figure(np.arange(3.0)), "demo")
+    first = (tmp_path / "demo.pdf").read_bytes()
+    figures.save(_figure(np.arange(3.0)), "demo")
+    assert first[:5] == b"%PDF-" and (tmp_path / "demo.pdf").read_bytes() == first
+    assert b"CreationDate" not in first and b"Producer" not in first
+
+
+def test_the_paper_figures_have_their_pdf():
+    root = Path(__file__).resolve().parents[1] / "figures"
+    pngs = sorted(p.stem for p in root.glob("*.png"))
+    assert pngs and pngs == sorted(p.stem for p in root.glob("*.pdf"))

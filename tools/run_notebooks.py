@@ -27,8 +27,9 @@ from airfoil_delay.paper.paths import computed_dir
 
 KERNEL = "airfoil-delay"
 #: The kernel's own log (its transport, its start-up) is not the reader's concern: only
-#: its errors reach the terminal; what the notebooks print and warn is unaffected.
-KERNEL_ARGUMENTS = ["--IPKernelApp.log_level=ERROR"]
+#: a crash reaches the terminal (papermill reports a dead kernel); what the notebooks print
+#: and warn is unaffected.
+KERNEL_ARGUMENTS = ["--IPKernelApp.log_level=CRITICAL"]
 
 
 def strip_run_metadata(path):

@@ -11,6 +11,8 @@ import matplotlib
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.ticker import MaxNLocator
 
 from .paths import absolute, output_dir, relative
 
@@ -74,10 +76,16 @@ def fingerprint(fig, digits=4):
     return h.hexdigest()[:12]
 
 
-def save(fig, name, paper_setting=True, setting=None, folder=None):
-    """Save ``fig`` as ``<name>.png`` in figures/ (or build/custom/ for other settings).
+#: No software or date stamp, so that a rerun writes the same bytes.
+PNG_METADATA = {"Software": None}
+PDF_METADATA = {"Creator": None, "Producer": None, "CreationDate": None}
 
-    The file is written to a temporary name and renamed, so that an interrupted run
+
+def save(fig, name, paper_setting=True, setting=None, folder=None):
+    """Save ``fig`` as ``<name>.png`` (150 dpi) and ``<name>.pdf`` (vector) in figures/
+    (or the run's folder in build/custom/ for other settings).
+
+    Each file is written to a temporary name and renamed, so that an interrupted run
     leaves the previous figure or the new one, never half of one.
 
     Returns
@@ -86,10 +94,11 @@ def save(fig, name, paper_setting=True, setting=None, folder=None):
         The path written, relative to the project root (a str), with ``.fingerprint``.
     """
     path = output_dir("figures", paper_setting, {"figure": name, **(setting or {})}, folder) / f"{name}.png"
-    tmp = path.with_name(f".{name}.tmp.png")
     with matplotlib.rc_context(_STYLE):
-        fig.savefig(tmp, metadata={"Software": None})
-    os.replace(tmp, path)
+        for target, metadata in ((path, PNG_METADATA), (path.with_suffix(".pdf"), PDF_METADATA)):
+            tmp = target.with_name(f".{name}.tmp{target.suffix}")
+            fig.savefig(tmp, metadata=metadata)
+            os.replace(tmp, target)
     return SavedFigure(relative(path), fingerprint(fig))
 
 
@@ -172,7 +181,7 @@ def fig3(data, zoom=None, title=None, published=None):
             zoom = ((tx * 0.95, tx * 1.04), (wx * 0.96, wx * 1.04))
         for ax in (ax_a, ax_b):
             for p, (t, w) in data.taylor.items():
-                ax.plot(t, w, ".", ms=1.2, color=ORDER_COLOURS.get(p, "0.5"), label=f"Taylor order {p}")
+                ax.plot(t, w, ".", ms=1.2, color=ORDER_COLOURS.get(p, "0.5"))
             if data.tau_phase is not None:  # drawn under the paper's; visible where they differ
                 ax.plot(_break_jumps(data.tau_phase), data.omega, "-", lw=2.0, color="0.8",
                         label=r"$\tau(\omega)$, phase reading")
@@ -198,16 +207,23 @@ def fig3(data, zoom=None, title=None, published=None):
         ax_b.set_xlim(*zoom[0])
         ax_b.set_ylim(*zoom[1])
         ax_b.ticklabel_format(axis="x", style="plain", useOffset=False)
-        ax_b.tick_params(axis="x", labelrotation=30)
+        ax_b.xaxis.set_major_locator(MaxNLocator(4))
         ax_a.set_title("(a) global view" if title is None else f"(a) {title}")
         ax_b.set_title(r"(b) zoom on the detection of $(\tau_c, \omega_c)$")
-        ax_a.plot([], [], "+", color="0.3", ms=8, label="hybrid prediction (colour: order)")
+        for p in data.taylor:  # legend entries at a readable size (the data dots are tiny)
+            ax_a.plot([], [], ".", ms=5, color=ORDER_COLOURS.get(p, "0.5"), label=f"Taylor order {p}")
+        ax_a.plot([], [], "+", color="0.3", ms=6, label="hybrid prediction (colour: order)")
         if published:
-            ax_a.plot([], [], "s", mfc="none", color="0.3", ms=6, label=r"paper (printed $\tau_c, \omega_c$)")
-        ax_a.plot([], [], "o", mfc="none", color="black", label=r"poles at $\tau = 0$")
-        fig.legend(*ax_a.get_legend_handles_labels(), loc="outside lower center", ncols=3,
-                   markerscale=2, fontsize=7)
+            ax_a.plot([], [], "s", mfc="none", color="0.3", ms=5, label=r"paper (printed $\tau_c, \omega_c$)")
+        ax_a.plot([], [], "o", mfc="none", color="black", ms=5, label=r"poles at $\tau = 0$")
+        fig.legend(*ax_a.get_legend_handles_labels(), loc="outside lower center", ncols=3, fontsize=7)
     return fig
+
+
+def _proxy(line, ms=5):
+    """A legend handle like ``line`` with a marker of readable size."""
+    return Line2D([], [], linestyle=line.get_linestyle(), marker=line.get_marker(), ms=ms,
+                  color=line.get_color(), mfc=line.get_markerfacecolor())
 
 
 def _break_jumps(tau):
@@ -247,10 +263,14 @@ def fig5(data, labels=("mode I", "mode II"), title=None):
 CASE_COLOURS = {1: "tab:blue", 2: "tab:orange", 3: "tab:green", 4: "tab:purple"}
 
 
-def fig6(data):
-    """Fig. 6: (a) LQR poles over V for each weighting, (b) (tau_c, omega_c) over V."""
+def fig6(data, published=None):
+    """Fig. 6: (a) LQR poles over V for each weighting, (b) (tau_c, omega_c) over V.
+
+    ``published``: ``{"poles": complex poles, "tau": ..., "omega": ...}`` that the paper
+    tabulates for case 1 (Tables 5 and 6), drawn as black x labelled "paper".
+    """
     with style():
-        fig, ((ax_a, ax_b),) = new_figure(ncols=2, width=8.5, height=3.6)
+        fig, ((ax_a, ax_b),) = new_figure(ncols=2, width=8.5, height=4.4)
         for case in data.cases:
             col = CASE_COLOURS.get(case, "0.5")
             for k in range(2):
@@ -273,12 +293,22 @@ def fig6(data):
         ax_a.set_xlabel(r"real part (1/s)")
         ax_a.set_ylabel(r"imaginary part (rad/s)")
         ax_a.set_title(f"(a) poles, V = {data.speeds[0]:g}-{data.speeds[-1]:g} m/s")
+        if published:
+            p = np.asarray(published["poles"])
+            ax_a.plot(p.real, p.imag, "x", ms=3, mew=0.6, color=PUBLISHED, label="paper, Table 5 (case 1)")
+            ax_b.plot(published["tau"], published["omega"], "x", ms=3, mew=0.6, color=PUBLISHED,
+                      label="paper, Table 6 (case 1)")
         ax_b.plot([], [], "-", color="0.3", lw=0.8, label="exact (lines)")
+        ax_b.plot([], [], " ", label=f"I, F: first and last speed ({data.speeds[0]:g}, {data.speeds[-1]:g} m/s)")
         ax_b.set_xlabel(r"critical time delay $\tau_c$ (s)")
         ax_b.set_ylabel(r"angular frequency $\omega_c$ (rad/s)")
         ax_b.set_title(r"(b) $(\tau_c, \omega_c)$")
-        ax_a.legend(loc="upper left", fontsize=7)
-        ax_b.legend(loc="upper right", fontsize=7)
+        handles, labels = [], []  # one legend below both panels, off the data
+        for ax in (ax_a, ax_b):
+            for h, label in zip(*ax.get_legend_handles_labels()):
+                handles.append(h)
+                labels.append(label)
+        fig.legend(handles, labels, loc="outside lower center", ncols=4, fontsize=7)
     return fig
 
 
@@ -318,34 +348,43 @@ def response(sim, title=None):
     return fig
 
 
-def fig4(data, names=("(a)", "(b)"), suptitle=None):
-    """Fig. 4 (and each half of Fig. 11): responses at tau_c (1 - chi) and tau_c (1 + chi)."""
+def fig4(data, names=("(a)", "(b)"), suptitle=None, published=None):
+    """Fig. 4 (and each half of Fig. 11): responses at tau_c (1 - chi) and tau_c (1 + chi).
+
+    ``published``: the frequency the paper quotes for the response above tau_c (rad/s).
+    """
     with style():
-        fig, ((ax_a, ax_b),) = new_figure(ncols=2, width=8.0, height=3.2)
-        _fig4_panels(ax_a, ax_b, data, names)
+        fig, ((ax_a, ax_b),) = new_figure(ncols=2, width=8.0, height=3.6)
+        _fig4_panels(ax_a, ax_b, data, names, published)
         if suptitle:
             fig.suptitle(suptitle, fontsize=9)
-        ax_a.legend(loc="upper right", fontsize=7)
+        fig.legend(*ax_a.get_legend_handles_labels(), loc="outside lower center", ncols=2, fontsize=7)
     return fig
 
 
-def _fig4_panels(ax_a, ax_b, data, names):
+def _fig4_panels(ax_a, ax_b, data, names, published=None):
     for ax, sim, meas, root, name, sign in (
             (ax_a, data.below, data.measured_below, data.root_below, names[0], "-"),
             (ax_b, data.above, data.measured_above, data.root_above, names[1], "+")):
-        response_panel(ax, sim, fr"{name} $\tau = \tau_c(1 {sign} \chi)$ = {sim.tau:.5f} s")
-        ax.text(0.02, 0.03, f"measured: {meas.sigma:+.3f} 1/s, {meas.omega:.2f} rad/s\n"
-                f"rightmost root: {root.real:+.3f} 1/s, {root.imag:.2f} rad/s",
-                transform=ax.transAxes, fontsize=7, va="bottom")
+        # the measurements go in the title, off the traces
+        response_panel(ax, sim, fr"{name} $\tau = \tau_c(1 {sign} \chi)$ = {sim.tau:.5f} s" "\n"
+                       f"measured {meas.sigma:+.3f} 1/s, {meas.omega:.2f} rad/s"
+                       + (f" (paper ≈ {published:g} rad/s)" if published and sign == "+" else "") + "\n"
+                       f"rightmost root {root.real:+.3f} 1/s, {root.imag:.2f} rad/s")
+        ax.title.set_fontsize(7)
 
 
-def fig11(plus, minus):
-    """Fig. 11: (a, b) case 30+ and (c, d) case 30-, below and above tau_c."""
+def fig11(plus, minus, published=None):
+    """Fig. 11: (a, b) case 30+ and (c, d) case 30-, below and above tau_c.
+
+    ``published``: ``{"+": omega, "-": omega}``, the frequencies the paper quotes (rad/s).
+    """
+    published = published or {}
     with style():
-        fig, ((a, b), (c, d)) = new_figure(ncols=2, nrows=2, width=8.0, height=6.0)
-        _fig4_panels(a, b, plus, ("(a) 30+", "(b) 30+"))
-        _fig4_panels(c, d, minus, ("(c) 30-", "(d) 30-"))
-        a.legend(loc="upper right", fontsize=7)
+        fig, ((a, b), (c, d)) = new_figure(ncols=2, nrows=2, width=8.0, height=7.0)
+        _fig4_panels(a, b, plus, ("(a) 30+", "(b) 30+"), published.get("+"))
+        _fig4_panels(c, d, minus, ("(c) 30-", "(d) 30-"), published.get("-"))
+        fig.legend(*a.get_legend_handles_labels(), loc="outside lower center", ncols=2, fontsize=7)
     return fig
 
 
@@ -412,8 +451,10 @@ def fig12(data, published=None):
         im = ax_b.imshow(R, cmap="copper", origin="lower")
         ax_b.grid(False)
         fig.colorbar(im, ax=ax_b, label=r"$r_{ab}$")
-        ax_b.set_xticks(range(len(labels)), labels, rotation=90, fontsize=5)
-        ax_b.set_yticks(range(len(labels)), labels, fontsize=5)
+        every = [k for k, label in enumerate(labels) if int(label[:-1]) % 5 == 0]  # 25, 30, 35 m/s
+        ax_b.set_xticks(every, [labels[k] for k in every], rotation=90, fontsize=7)
+        ax_b.set_yticks(every, [labels[k] for k in every], fontsize=7)
+        ax_b.set_xlabel("gain (speed in m/s, family)")
         ax_b.set_title("(b) correlation of the gains")
     return fig
 
@@ -431,5 +472,6 @@ def fig13(data):
                 label="hybrid predictor (checked sample)")
         ax.set_xlabel(r"critical time delay $\tau_c$ (s)")
         ax.set_ylabel(r"angular frequency $\omega_c$ (rad/s)")
-        ax.legend(loc="upper right", fontsize=7, markerscale=4)
+        handles, labels = ax.get_legend_handles_labels()  # markers at one readable size, off the data
+        fig.legend([_proxy(h) for h in handles], labels, loc="outside lower center", ncols=2, fontsize=7)
     return fig

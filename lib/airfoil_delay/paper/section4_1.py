@@ -112,6 +112,11 @@ def _fig4_summary(run):
     return "\n".join(lines)
 
 
+def _fig4_figure(run):
+    quoted = {r["quantity"]: r["value"] for r in load_table("text")["rows"]}
+    return figures.fig4(run.data, published=quoted["fig4_omega"] if run.paper else None)
+
+
 def _fig5_data(V, weighting, order, tau_max, airfoil):
     A0, A1 = design_lqr(V, weighting, params_of(airfoil)).system
     return studies.fig5_data(A0, A1, order=order, tau_max=tau_max)
@@ -147,7 +152,7 @@ ITEMS = [
          "4.1", "05_fig04_time_responses_lqr_v30.ipynb",
          setting={**_AT_30, "order": 6, "chi": 0.01, "t_end": 2.0, "airfoil": {}},
          compute=_fig4_data, results={"fig4": Rows("text", fig4, quote_group="fig4")},
-         figures={"fig04": lambda run: figures.fig4(run.data)}, texts={"summary": _fig4_summary}),
+         figures={"fig04": _fig4_figure}, texts={"summary": _fig4_summary}),
     Item("fig5", 6, "Fig. 5 — The two primary eigenvalues versus the delay, LQR at V = 30 m/s",
          "figure", "4.1", "06_fig05_primary_eigenvalues_v30.ipynb",
          setting={**_AT_30, "order": 6, "tau_max": 0.04, "airfoil": {}},

@@ -9,6 +9,7 @@ from ..lqr import LQR_CASES, LQRWeighting, design_lqr
 from . import figures, studies
 from .grid import PAPER_D_OMEGA
 from .items import Item, Rows
+from .published import load_table
 from .results import PAPER_SPEEDS, params_of
 from .section4_1 import hybrid_row, lqr_row
 
@@ -95,6 +96,16 @@ def _fig6_summary(run):
     return "\n".join(lines)
 
 
+def _fig6_figure(run):
+    """Fig. 6 with what the paper tabulates of it, case 1 (Tables 5 and 6), in its setting."""
+    published = None
+    if run.paper:
+        t5, t6 = load_table("table5")["rows"], load_table("table6")["rows"]
+        poles = [complex(r[k][0], r[k][1]) for r in t5 for k in ("lambda12_controlled", "lambda34_controlled")]
+        published = {"poles": poles, "tau": [r["tau_c"] for r in t6], "omega": [r["omega_c"] for r in t6]}
+    return figures.fig6(run.data, published)
+
+
 _SPEEDS = {"V_min": 25, "V_max": 60, "V_step": 1}
 
 ITEMS = [
@@ -117,6 +128,6 @@ ITEMS = [
     Item("fig6", 11, "Fig. 6 — Poles and critical delays for the four LQR weightings", "figure", "4.2",
          "11_fig06_lqr_weightings.ipynb",
          setting={"cases": [1, 2, 3, 4], **_SPEEDS, "airfoil": {}},
-         compute=_fig6_data, figures={"fig06": lambda run: figures.fig6(run.data)},
+         compute=_fig6_data, figures={"fig06": _fig6_figure},
          texts={"summary": _fig6_summary}),
 ]

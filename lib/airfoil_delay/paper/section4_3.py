@@ -364,6 +364,12 @@ def _fig11_data(V, order, chi, t_end, airfoil):
     return Fig11Data(printed, own)
 
 
+def _fig11_figure(run):
+    quoted = {r["quantity"]: r["value"] for r in load_table("text")["rows"]}
+    published = {"+": quoted["fig11_omega_30plus"], "-": quoted["fig11_omega_30minus"]} if run.paper else None
+    return figures.fig11(run.data.printed["30+"], run.data.printed["30-"], published)
+
+
 def _fig11_summary(run):
     order = run.values["order"]
     return "\n".join(
@@ -454,7 +460,7 @@ ITEMS = [
          "figure", "4.3", "18_fig11_time_responses_placement.ipynb",
          setting={"V": 30.0, "order": 6, "chi": 0.01, "t_end": 2.0, "airfoil": {}},
          compute=_fig11_data, results={"fig11": Rows("text", fig11, quote_group="fig11")},
-         figures={"fig11": lambda run: figures.fig11(run.data.printed["30+"], run.data.printed["30-"]),
+         figures={"fig11": _fig11_figure,
                   "fig11_own_gains": lambda run: figures.fig11(run.data.own["+"], run.data.own["-"])},
          texts={"summary": _fig11_summary, "own": _fig11_own}),
     Item("fig12", 19, "Fig. 12 — Critical delays and gain correlation of both families, V = 25 to 35 m/s",
