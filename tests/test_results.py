@@ -51,3 +51,14 @@ def test_render_prints_at_printed_precision():
     assert "[16.91 7.94 ; 7.94 4.93]" in text and "[16.91 7.94 ; 7.94 4.92]" in text
     assert "4.9271" not in text
     assert "paper" not in reproduce("table2", V=31.0).render()
+
+
+def test_html_table_shows_the_class_of_every_published_cell():
+    r = reproduce("table2")
+    html_text = r.html()
+    assert html_text.startswith('<table class="airfoil-delay">') and r._repr_html_() == html_text
+    # f holds the erratum f22 = 4.92: its cell is highlighted as an erratum, g's as matched
+    assert 'title="erratum">[16.91 7.94 ; 7.94 4.92]' in html_text
+    assert 'title="printed precision">[375.53 255.13 ; 48.00 85.03]' in html_text
+    custom = reproduce("table2", V=31.0).html()
+    assert "paper" not in custom and "title=" not in custom  # nothing to compare off the paper

@@ -23,7 +23,7 @@ from .grid import STEP_SPREAD
 from .paths import output_dir, relative, write_atomic
 from .published import load_table
 from .regression import compare_rows, format_checks
-from .tables import render, render_versus
+from .tables import render, render_html, render_versus
 
 __all__ = ["Result", "params_of", "same_setting", "PAPER_SPEEDS", "pair", "prediction_row", "round_sig"]
 
@@ -180,6 +180,22 @@ class Result:
             pub = {r["quantity"]: r for r in self.meta()["rows"]}
             rows = [{**r, "decimals": pub[r["quantity"]]["decimals"]} for r in rows]
         return render(self.table, rows, compare=compare and self.paper_setting, columns=columns)
+
+    def html(self, columns=None):
+        """The rows as an HTML table, the published rows beside in the paper's setting,
+        each published cell coloured by the class of its comparison (errata highlighted)."""
+        rows = self.rows
+        if self.table == "text":
+            columns = columns or ["value"]
+            pub = {r["quantity"]: r for r in self.meta()["rows"]}
+            rows = [{**r, "decimals": pub[r["quantity"]]["decimals"]} for r in rows]
+        return render_html(self.table, rows, self.checks() if self.paper_setting else None, columns)
+
+    def _repr_html_(self):
+        return self.html()
+
+    def _repr_pretty_(self, printer, cycle):
+        printer.text(self.render())
 
     def versus_exact(self, columns=("tau_c", "omega_c")):
         """The rows beside the independent reference (for Tables 3 and 6, the exact

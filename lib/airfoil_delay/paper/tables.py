@@ -4,12 +4,13 @@ Rows are printed with every number at its printed precision (so notebook outputs
 are stable), and, in the paper's setting, each computed row is followed by the
 published one and the largest difference in units of the last printed digit.
 """
+import html
 import math
 
 from .published import flatten, load_table, row_label
 from .regression import GRID_COLUMNS
 
-__all__ = ["render", "render_versus", "cell"]
+__all__ = ["render", "render_html", "render_versus", "cell", "CLASS_STYLES"]
 
 LABELS = {"lambda12_uncontrolled": "λ1,2 uncontrolled", "lambda34_uncontrolled": "λ3,4 uncontrolled",
           "lambda12_controlled": "λ1,2 controlled", "lambda34_controlled": "λ3,4 controlled",
@@ -127,3 +128,61 @@ def render_versus(table, rows, reference_rows, columns=("tau_c", "omega_c"),
     widths = [max(len(x[i]) for x in [head] + body) for i in range(len(head))]
     return "\n".join("  ".join(f"{x:>{w}}" for x, w in zip(line, widths)).rstrip()
                      for line in [head] + body)
+
+
+#: Background of a published cell by the class of its comparison (worst class of its
+#: entries first), for :func:`render_html`.
+CLASS_STYLES = {"mismatch": "#f4a6a6", "pending": "#f4a6a6", "stale erratum": "#f4a6a6",
+                "drifted erratum": "#f4a6a6", "erratum": "#f8d49a", "sign": "#d9d2f0",
+                "tolerance": "#cfe3f5", "printed precision": "#d4ecd4", "input": "#e8e8e8"}
+
+
+def _cell_class(checks, key):
+    """The worst class among the checks of one cell (``label | column`` and its entries)."""
+    found = [c.klass for c in checks.get(key, [])]
+    return min(found, key=list(CLASS_STYLES).index) if found else None
+
+
+def render_html(table, rows, checks=None, columns=None):
+    """The rows of ``table`` as an HTML table: each computed row, then (given ``checks``, in
+    the paper's setting) the published row, every published cell coloured by the class of
+    its comparison (errata highlighted) and titled with it.
+
+    The text form (:func:`render`) stays what notebooks print and nbval compares; this is
+    the same table for reading.
+    """
+    meta = load_table(table)
+    specs = meta["columns"]
+    published = {row_label(meta, r): r for r in meta["rows"]}
+    shown = columns or [c for c, s in specs.items() if s["kind"] not in ("index", "text")]
+    shown = [c for c in shown if any(c in r for r in rows)]
+    by_cell = {}
+    for c in checks or []:
+        label, _, entry = c.key.rpartition(" | ")
+        column = entry.split("[")[0].split(".")[0]  # f[0,1] and lambda12_controlled.re: their column
+        by_cell.setdefault(f"{label} | {column}", []).append(c)
+    esc = html.escape
+    out = ['<table class="airfoil-delay">', "<thead><tr><th></th><th></th>"
+           + "".join(f"<th>{esc(LABELS.get(c, c))}</th>" for c in shown) + "</tr></thead><tbody>"]
+    seen = set()
+    for row in rows:
+        label = row_label(meta, row)
+        pub = published.get(label) if checks is not None else None
+        cells = "".join(f"<td>{esc(cell(specs[c]['kind'], row[c], _decimals(specs[c], row, pub)))}</td>"
+                        for c in shown)
+        out.append(f"<tr><th>{esc(label)}</th><td>computed</td>{cells}</tr>")
+        if pub is None:
+            continue
+        pcells = []
+        for c in shown:
+            klass = _cell_class(by_cell, f"{label} | {c}" if label else f" | {c}")
+            seen.add(klass)
+            style = f' style="background:{CLASS_STYLES[klass]}" title="{esc(klass)}"' if klass else ""
+            pcells.append(f"<td{style}>{esc(cell(specs[c]['kind'], pub[c], _decimals(specs[c], row, pub)))}</td>")
+        out.append(f"<tr><th></th><td>paper</td>{''.join(pcells)}</tr>")
+    out.append("</tbody></table>")
+    if checks is not None:
+        legend = " ".join(f'<span style="background:{CLASS_STYLES[k]};padding:0 4px">{esc(k)}</span>'
+                          for k in CLASS_STYLES if k in seen)
+        out.append(f"<p>Published cells by the class of their comparison: {legend}</p>")
+    return "\n".join(out)
