@@ -203,10 +203,11 @@ def test_readme_library_example_runs():
 
 def test_a_custom_run_beyond_the_paper_writes_one_named_folder(tmp_path, scratch_root):
     """Notebook 09 to 80 m/s (past the speed where the pair 3,4 stops oscillating) with a custom
-    Q given as a mapping: it completes, and everything it writes is in one folder, with its setting."""
+    Q given as a mapping through papermill -y: it completes, and everything it writes is in one folder, with its setting."""
     before = {p: p.read_bytes() for p in scratch_root.rglob("*") if p.is_file()}
     run = _papermill(tmp_path, "09_table06_hybrid_lqr_speeds.ipynb", "-p", "V_min", "58", "-p", "V_max", "80",
-                     "-y", "weighting: {name: mine, y_max: [0.02, 0.02, .inf, .inf]}", root=scratch_root)
+                     "-y", "weighting: {name: mine, Q: [[4.0e+4, 0, 0, 0], [0, 1.0e+4, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0]]}",
+                     root=scratch_root)
     assert run.returncode == 0, run.stderr[-2000:]
     after = {p: p.read_bytes() for p in scratch_root.rglob("*") if p.is_file()}
     assert {p: b for p, b in after.items() if p in before} == before, "the paper's outputs are untouched"
@@ -245,3 +246,13 @@ def test_readme_how_do_i_recipes_run(tmp_path, monkeypatch, capsys):
     out = capsys.readouterr().out
     assert "V = 60 m/s: tau_c = " in out and "V_f = 21.40 m/s" in out and "h decays at -" in out
     assert (tmp_path / "my_response.png").stat().st_size > 10_000
+
+
+def test_run_notebooks_prints_only_what_concerns_the_reader(tmp_path, scratch_root):
+    """make figures' runner: no kernel transport warning, no progress noise, one line a notebook."""
+    run = subprocess.run([sys.executable, str(ROOT / "tools" / "run_notebooks.py"), "--out", str(tmp_path),
+                          str(ROOT / "notebooks" / "02_table02_lqr_v30.ipynb")],
+                         env={**os.environ, "AIRFOIL_DELAY_ROOT": str(scratch_root)}, capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr[-2000:]
+    assert "WARNING" not in run.stdout + run.stderr and "TCP" not in run.stderr
+    assert run.stdout.strip().startswith("[1/1] ") and run.stdout.strip().endswith("s)")
