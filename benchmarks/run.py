@@ -1,10 +1,14 @@
 """Benchmarks of the companion (``make bench``): timings are printed, never asserted.
 
-Each figure is the best of several repeats, so that a busy machine inflates it less.
+Each figure is the best of several repeats, so that a busy machine inflates it less; the
+delay margins are also given as ratios to a baseline measured in the same run (the bare
+LAPACK eigenproblem of the pencil), which a shared machine distorts less than seconds.
+Run with OPENBLAS_NUM_THREADS=1 (``make bench`` sets it).
 """
 import time
 
 import numpy as np
+import scipy.linalg
 from airfoil_delay import (design_lqr, eigenvalues, flutter_speed, frequency_crossing, paper_poles,
                            state_space)
 from airfoil_delay.delay import delay_margin_exact, frequency_sweep
@@ -26,6 +30,28 @@ def best(func, repeat=5, number=1):
     return min(times)
 
 
+def _pencil(A0, A1):
+    """The Chen-Gu-Nett pencil of size 2 n^2, as delay_margin_exact builds it (unreduced)."""
+    n = A0.shape[0]
+    eye, m = np.eye(n), n * n
+    K0, K1, K2 = np.kron(eye, A1), np.kron(A0, eye) + np.kron(eye, A0), np.kron(A1, eye)
+    Z, E = np.zeros((m, m)), np.eye(m)
+    return np.block([[Z, E], [-K0, -K1]]), np.block([[E, Z], [Z, K2]])
+
+
+def _placements(n, seed=0):
+    """``n`` delayed loops of Fig. 13's kind: KNV placements at speeds 25-60 m/s."""
+    rng = np.random.default_rng(seed)
+    A0s, A1s = [], []
+    for V in np.linspace(25.0, 60.0, 15):
+        A, B = state_space(V)
+        poles = paper_poles(A)
+        for _ in range(n // 15):
+            A0s.append(A)
+            A1s.append(-B @ place_knv0(A, B, poles, 5, rotate=rng).G)
+    return np.array(A0s), np.array(A1s)
+
+
 def main():
     rows = []
     speeds = np.linspace(0, 60, 10_000)
@@ -41,8 +67,15 @@ def main():
 
     rows.append(("Tables 4 + 5 (36 speeds, LQR)", best(table5, repeat=3), "the rows of both tables"))
     A0, A1 = design_lqr(30.0).system
-    rows.append(("exact delay margin (Chen-Gu-Nett pencil + Newton), per case",
-                 best(lambda: delay_margin_exact(A0, A1), number=20), "target <= 1 ms"))
+    t_lapack = best(lambda: scipy.linalg.eig(*_pencil(A0, A1), right=False), number=50)
+    t_single = best(lambda: delay_margin_exact(A0, A1), number=20)
+    rows.append(("bare LAPACK generalized eig of the 32 x 32 pencil (the baseline)", t_lapack, "1.00 x"))
+    rows.append(("exact delay margin, one case (pencil + Newton + verification)", t_single,
+                 f"{t_single / t_lapack:5.2f} x the baseline (target <= 2.5 x)"))
+    S0, S1 = _placements(1500)
+    t_batch = best(lambda: delay_margin_exact(S0, S1), repeat=3) / len(S0)
+    rows.append(("exact delay margin, batched over 1500 placements, per case", t_batch,
+                 f"{t_batch / t_lapack:5.2f} x the baseline (target < 1 x)"))
     rows.append(("frequency sweep, 4001 frequencies, crossings refined",
                  best(lambda: frequency_sweep(A0, A1), repeat=3), ""))
     rows.append(("hybrid predictor, orders 3-6 until eps is met, per case",

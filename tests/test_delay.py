@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 import scipy.linalg
-from airfoil_delay import DelaySystem, design_lqr, join_gain, state_space, system_matrices
+from airfoil_delay import DelaySystem, design_lqr, join_gain, paper_poles, place_knv0, state_space, system_matrices
 from airfoil_delay.delay import delay_margin_exact, frequency_sweep, frontier
 from airfoil_delay.hybrid import critical_delay_hybrid, grid_ranges
 from airfoil_delay.paper.published import load_table
@@ -299,3 +299,55 @@ def test_exact_primary_branch_crosses_at_the_margin():
     path = track_dde_roots(A0, A1, np.linspace(0, 0.02, 41))
     taylor = track_primary(A0, A1, np.linspace(0, 0.02, 41), 6)
     np.testing.assert_allclose(path[-1], taylor[-1], atol=5e-2)
+
+
+def _placement_stack(n_cases=240, seed=5):
+    rng = np.random.default_rng(seed)
+    A0s, A1s = [], []
+    for V in np.linspace(25.0, 60.0, 12):
+        A, B = state_space(V)
+        poles = paper_poles(A, -1.0 if V < 45 else -2.0)
+        for _ in range(n_cases // 12):
+            A0s.append(A)
+            A1s.append(-B @ place_knv0(A, B, poles, 5, rotate=rng).G)
+    return np.array(A0s), np.array(A1s)
+
+
+def test_batched_margins_agree_with_the_single_case_path():
+    """Stacks (..., n, n) give arrays equal to case-by-case margins to 1e-12, stable-for-every-
+    delay cases included (they get the per-case certificate), leading shape kept."""
+    A0, A1 = _placement_stack()
+    lqr = [tuple(design_lqr(V).system) for V in range(25, 61, 5)]
+    rng = np.random.default_rng(2)
+    free = []  # small delayed terms: stable for every delay
+    while len(free) < 5:
+        a0 = rng.normal(size=(4, 4)) - 4 * np.eye(4)
+        a1 = 0.05 * rng.normal(size=(4, 4)) @ np.diag([1.0, 1.0, 0.0, 0.0])
+        if np.linalg.eigvals(a0).real.max() < -1.0:
+            free.append((a0, a1))
+    A0 = np.concatenate([A0, [a for a, _ in lqr + free]])
+    A1 = np.concatenate([A1, [b for _, b in lqr + free]])
+    m = delay_margin_exact(A0, A1)
+    one = np.array([tuple(delay_margin_exact(a, b)) for a, b in zip(A0, A1)])
+    finite = np.isfinite(one[:, 0])
+    assert (~finite).sum() >= 5 and np.array_equal(np.isinf(m.tau_c), ~finite)
+    np.testing.assert_allclose(m.tau_c[finite], one[finite, 0], rtol=1e-12)
+    np.testing.assert_allclose(m.omega_c[finite], one[finite, 1], rtol=1e-12)
+    shaped = delay_margin_exact(A0[:12].reshape(3, 4, 4, 4), A1[:12].reshape(3, 4, 4, 4))
+    assert shaped.tau_c.shape == (3, 4) and shaped.method == "pencil"
+    np.testing.assert_array_equal(shaped.tau_c.ravel(), m.tau_c[:12])
+    # one plant, many gains: A0 broadcasts
+    np.testing.assert_array_equal(delay_margin_exact(A0[0], A1[:20]).tau_c, m.tau_c[:20])
+
+
+def test_batched_margins_are_unit_free_and_refuse_bad_stacks():
+    A0, A1 = _placement_stack(48)
+    D = np.diag([1e-3, 1.0, 1e3, 10.0])
+    scaled = delay_margin_exact(np.linalg.inv(D) @ A0 @ D * 1e3, np.linalg.inv(D) @ A1 @ D * 1e3)
+    np.testing.assert_allclose(scaled.tau_c * 1e3, delay_margin_exact(A0, A1).tau_c, rtol=1e-12)
+    bad = A0.copy()
+    bad[7] = -A1[7] + np.eye(4)  # A0 + A1 = I: not stable at tau = 0
+    with pytest.raises(ValueError, match=r"case \(7,\)"):
+        delay_margin_exact(bad, A1)
+    with pytest.raises(ValueError, match="square"):
+        delay_margin_exact(np.zeros((3, 4, 5)), np.zeros((3, 4, 5)))

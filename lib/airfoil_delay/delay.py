@@ -438,10 +438,17 @@ def delay_margin_exact(A0, A1, tol=1e-6):
     ``(j omega I - A0)^-1 A1`` stays below 1 over the whole frequency axis (Eq. 25,
     up to a bound above which no crossing can lie). Otherwise a ``ValueError``.
 
+    Many cases at once: stacks ``(..., n, n)`` (broadcast against each other) are done
+    together, the pencil reduced to size ``2 n rank(A1)`` by the determinant lemma
+    (``A1 = U V``: ``det(K0 + (U (x) I) z (V (x) I) + (I (x) U) z^-1 (I (x) V))``, with
+    ``K0 = A0 (+) A0``), eigenvalues, Newton polishing and verification all batched;
+    a case the batch cannot settle (no verified crossing, a doubtful one, ``K0`` near
+    singular) is done alone, as above. The answers are those of the single-case path.
+
     Parameters
     ----------
-    A0, A1 : (n, n) array_like
-        Real; ``A0 + A1`` must be Hurwitz.
+    A0, A1 : (..., n, n) array_like
+        Real; each ``A0 + A1`` must be Hurwitz.
     tol : float, optional
         In (0, 1e-2]: a candidate of the pencil within ``tol`` of the unit circle and
         of the imaginary axis (relative, on the normalised problem) must verify as
@@ -453,7 +460,7 @@ def delay_margin_exact(A0, A1, tol=1e-6):
         ``(tau_c, omega_c)``, method ``"pencil"``: the delay margin (s), stable for
         ``0 <= tau < tau_c`` (``inf`` when stable for every delay, certified as
         above), and the frequency of the crossing root (rad/s, > 0; ``nan`` when
-        ``tau_c`` is inf).
+        ``tau_c`` is inf); arrays of the leading shape for stacks.
 
     Raises
     ------
@@ -467,9 +474,14 @@ def delay_margin_exact(A0, A1, tol=1e-6):
     >>> tau_c, omega_c = delay_margin_exact([[-1.0]], [[-2.0]])   # x' = -x - 2x(t - tau)
     >>> round(tau_c, 12) == round(2 * math.pi / (3 * math.sqrt(3)), 12), round(omega_c**2, 12)
     (True, 3.0)
+    >>> m = delay_margin_exact([[[-1.0]], [[-1.0]]], [[[-2.0]], [[-0.5]]])   # two cases at once
+    >>> m.tau_c.round(6).tolist(), m.stable_for_all_delays.tolist()
+    ([1.2092, inf], [False, True])
     """
-    A0, A1 = DelaySystem(A0, A1)
     tol = finite_scalar("tol", tol, low=0.0, low_open=True, high=1e-2)
+    if np.ndim(A0) > 2 or np.ndim(A1) > 2:
+        return _stack_margins(A0, A1, tol)
+    A0, A1 = DelaySystem(A0, A1)
     c, B0, B1 = _normalise(A0, A1)
     if not np.any(B1):
         return DelayMargin(math.inf, math.nan, "pencil")  # no delayed term: A0 = A0 + A1 is Hurwitz for every delay
@@ -486,3 +498,195 @@ def delay_margin_exact(A0, A1, tol=1e-6):
         return DelayMargin(math.inf, math.nan, "pencil")
     tau, omega = min(roots)
     return DelayMargin(tau / c, omega * c, "pencil")
+
+
+# --- many cases at once -------------------------------------------------------------------------
+
+def _stack_margins(A0, A1, tol):
+    """delay_margin_exact on stacks ``(..., n, n)``: validated once, batched, arrays out."""
+    A0 = finite_array("A0", A0)
+    A1 = finite_array("A1", A1)
+    if A0.ndim < 2 or A0.shape[-1] != A0.shape[-2] or A0.shape[-1] == 0:
+        raise ValueError(f"A0 must be a stack of square matrices (..., n, n), got shape {A0.shape}")
+    try:
+        A0, A1 = np.broadcast_arrays(A0, A1)
+    except ValueError:
+        raise ValueError(f"A1 must broadcast against A0 {A0.shape}, got shape {A1.shape}") from None
+    lead, n = A0.shape[:-2], A0.shape[-1]
+    A0, A1 = A0.reshape(-1, n, n), A1.reshape(-1, n, n)
+    abscissa = np.linalg.eigvals(A0 + A1).real.max(axis=-1) if A0.shape[0] else np.zeros(0)
+    if np.any(abscissa >= 0):
+        k = int(np.argmax(abscissa >= 0))
+        raise ValueError("every delayed system must be stable at tau = 0 (A0 + A1 Hurwitz); case "
+                         f"{tuple(int(i) for i in np.unravel_index(k, lead))} has a pole of real part "
+                         f"{abscissa[k]:.4g}")
+    tau_c, omega_c = _margins_batch(A0, A1, tol) if A0.shape[0] else (np.zeros(0), np.zeros(0))
+    return DelayMargin(tau_c.reshape(lead), omega_c.reshape(lead), "pencil")
+
+
+def _balance_batch(S, sweeps=30):
+    """Diagonal scalings ``d`` (powers of 2) balancing each nonnegative ``S[k]`` (Osborne's
+    iteration, as LAPACK's gebal without permutations), shape (N, n)."""
+    N, n, _ = S.shape
+    d = np.ones((N, n))
+    off = ~np.eye(n, dtype=bool)
+    for _ in range(sweeps):
+        changed = np.zeros(N, dtype=bool)
+        for i in range(n):
+            T = S * (d[:, None, :] / d[:, :, None])
+            c = np.where(off[i][None, :], T[:, :, i], 0.0).sum(axis=1)  # column i, off-diagonal
+            r = np.where(off[i][None, :], T[:, i, :], 0.0).sum(axis=1)  # row i
+            ok = (c > 0) & (r > 0)
+            f = np.ones(N)
+            f[ok] = 2.0 ** np.round(0.5 * np.log2(r[ok] / c[ok]))
+            move = ok & (f != 1.0) & ((c * f + r / f) < 0.95 * (c + r))
+            d[move, i] *= f[move]
+            changed |= move
+        if not changed.any():
+            break
+    return d
+
+
+def _normalise_batch(A0, A1):
+    """:func:`_normalise` for stacks: ``scale`` (N,), ``B0``, ``B1`` (N, n, n)."""
+    d = _balance_batch(np.abs(A0) + np.abs(A1))
+    scale = np.maximum(np.abs(np.linalg.eigvals(A0 + A1)).max(axis=-1), np.abs(np.linalg.eigvals(A0)).max(axis=-1))
+    ratio = d[:, None, :] / d[:, :, None]
+    return scale, A0 * ratio / scale[:, None, None], A1 * ratio / scale[:, None, None]
+
+
+def _reduced_pencil_z(B0, B1, r):
+    """Eigenvalues z of the Chen-Gu-Nett pencil of every case from its reduction to size
+    2 n r (A1 = U V of rank r), shape (N, 2 n r); a row of nan where the reduction does
+    not apply (B0 (+) B0 or the pencil's leading block near singular): those cases go
+    the full way."""
+    N, n, _ = B0.shape
+    U, s, Vh = np.linalg.svd(B1)
+    U, V = U[..., :r] * s[:, None, :r], Vh[:, :r, :]
+    eye = np.eye(n)
+    K0 = (np.einsum("kij,ab->kiajb", B0, eye) + np.einsum("ij,kab->kiajb", eye, B0)).reshape(N, n * n, n * n)
+    Ut = np.concatenate([np.einsum("kir,ab->kiarb", U, eye).reshape(N, n * n, r * n),
+                         np.einsum("ij,kar->kiajr", eye, U).reshape(N, n * n, n * r)], axis=2)
+    W = np.concatenate([np.einsum("krj,ab->krajb", V, eye).reshape(N, r * n, n * n),
+                        np.einsum("ij,kra->kirja", eye, V).reshape(N, n * r, n * n)], axis=1)
+    z = np.full((N, 2 * n * r), complex(np.nan, np.nan))
+    good = np.linalg.cond(K0) < 1e10
+    if not good.any():
+        return z
+    M = W[good] @ np.linalg.solve(K0[good], Ut[good])
+    m = n * r
+    M11, M12, M21, M22 = M[:, :m, :m], M[:, :m, m:], M[:, m:, :m], M[:, m:, m:]
+    Id, Zm = np.broadcast_to(np.eye(m), M11.shape), np.zeros_like(M11)
+    A = np.block([[Id, Zm], [M21, M22]])
+    Bm = np.block([[M11, M12], [Zm, Id]])
+    # A + z B = 0: z = eig(-B^-1 A) where B is well conditioned, else 1 / eig(-A^-1 B)
+    by_b = np.linalg.cond(Bm) < 1e10
+    by_a = ~by_b & (np.linalg.cond(A) < 1e10)
+    out = np.full((int(good.sum()), 2 * m), complex(np.nan, np.nan))
+    if by_b.any():
+        out[by_b] = np.linalg.eigvals(-np.linalg.solve(Bm[by_b], A[by_b]))
+    if by_a.any():
+        with np.errstate(divide="ignore", invalid="ignore"):
+            out[by_a] = 1.0 / np.linalg.eigvals(-np.linalg.solve(A[by_a], Bm[by_a]))
+    z[good] = out
+    return z
+
+
+def _newton_batch(B0, B1, omega, tau, max_iter=20):
+    """:func:`_newton` on many ``(omega, tau)`` at once (each with its own B0, B1)."""
+    n = B0.shape[-1]
+    eye = np.eye(n)
+    w, t = omega.astype(float).copy(), tau.astype(float).copy()
+    active = np.ones(w.shape, dtype=bool)
+    for _ in range(max_iter):
+        if not active.any():
+            break
+        a = np.nonzero(active)[0]
+        e = np.exp(-1j * w[a] * t[a])[:, None, None]
+        M = 1j * w[a, None, None] * eye - B0[a] - B1[a] * e
+        dW = 1j * eye + 1j * t[a, None, None] * B1[a] * e
+        dT = 1j * w[a, None, None] * B1[a] * e
+        F, (Fw, Ft) = _det_and_derivatives_batch(M, dW, dT)
+        J = np.stack([np.stack([Fw.real, Ft.real], -1), np.stack([Fw.imag, Ft.imag], -1)], -2)
+        rhs = -np.stack([F.real, F.imag], -1)
+        with np.errstate(all="ignore"):
+            det = J[:, 0, 0] * J[:, 1, 1] - J[:, 0, 1] * J[:, 1, 0]
+            step_w = (rhs[:, 0] * J[:, 1, 1] - J[:, 0, 1] * rhs[:, 1]) / det
+            step_t = (J[:, 0, 0] * rhs[:, 1] - rhs[:, 0] * J[:, 1, 0]) / det
+        ok = np.isfinite(step_w) & np.isfinite(step_t)
+        w[a[ok]] += step_w[ok]
+        t[a[ok]] += step_t[ok]
+        small = (np.abs(step_w) <= 1e-15 * np.abs(w[a]) + 1e-300) & (np.abs(step_t) <= 1e-15 * np.abs(t[a]) + 1e-300)
+        active[a[~ok | small]] = False
+    return w, t
+
+
+def _det_and_derivatives_batch(M, *dMs):
+    """``det M`` and its derivatives along each ``dM`` for stacks (column replacement)."""
+    L, n, _ = M.shape
+    j = np.arange(n)
+    out = []
+    for D in dMs:
+        stack = np.broadcast_to(M[:, None], (L, n, n, n)).copy()
+        stack[:, j, :, j] = np.moveaxis(D, 2, 0)[j]
+        out.append(np.linalg.det(stack).sum(axis=1))
+    return np.linalg.det(M), out
+
+
+def _margins_batch(A0, A1, tol):
+    """``(tau_c, omega_c)`` arrays for stacks (N, n, n), every case verified as one is;
+    cases the batch cannot settle (no verified crossing, a doubtful one, a reduction that
+    does not apply) are done one by one by :func:`delay_margin_exact`."""
+    N, n, _ = A0.shape
+    tau_c, omega_c = np.full(N, np.nan), np.full(N, np.nan)
+    alone = np.zeros(N, dtype=bool)
+    nonzero = np.any(A1 != 0, axis=(1, 2))
+    tau_c[~nonzero], omega_c[~nonzero] = math.inf, math.nan
+    idx = np.nonzero(nonzero)[0]
+    if idx.size == 0:
+        return tau_c, omega_c
+    scale, B0, B1 = _normalise_batch(A0[idx], A1[idx])
+    s = np.linalg.svd(B1, compute_uv=False)
+    rank = np.sum(s > s[:, :1] * n * np.finfo(float).eps, axis=1)
+    window = max(_WINDOW, tol)
+    for r in np.unique(rank):
+        sel = np.nonzero(rank == r)[0]
+        z = _reduced_pencil_z(B0[sel], B1[sel], int(r))
+        alone[idx[sel[np.isnan(z).all(axis=1)]]] = True
+        near = np.isfinite(z) & (np.abs(np.abs(z) - 1.0) < window)
+        case, col = np.nonzero(near)
+        if case.size == 0:
+            continue
+        zk = z[case, col]
+        lam = np.linalg.eigvals(B0[sel][case] + zk[:, None, None] * B1[sel][case])  # (K, n)
+        keep = (lam.imag > 0) & (np.abs(lam.real) <= window * np.maximum(1.0, np.abs(lam)))
+        kc, kl = np.nonzero(keep)
+        if kc.size == 0:
+            continue
+        which = sel[case[kc]]  # index into idx
+        w0 = lam[kc, kl].imag
+        t0 = np.mod(-np.angle(zk[kc]), _TWO_PI) / w0
+        w, t = _newton_batch(B0[which], B1[which], w0, t0)
+        finite = np.isfinite(w) & np.isfinite(t) & (w != 0)
+        w = np.abs(np.where(finite, w, 1.0))
+        t = np.where(finite, np.mod(w * np.where(finite, t, 0.0), _TWO_PI) / w, np.nan)
+        bound = np.sqrt(np.sum(B0[which] ** 2, axis=(1, 2))) + np.sqrt(np.sum(B1[which] ** 2, axis=(1, 2)))
+        Mres = 1j * w[:, None, None] * np.eye(n) - B0[which] - B1[which] * np.exp(-1j * w * t)[:, None, None]
+        res = np.linalg.svd(Mres, compute_uv=False)[:, -1] / (bound + w)
+        verified = finite & (res < _ROOT_RESIDUAL)
+        # a near-crossing that does not verify: that case is settled alone (it raises there)
+        doubtful = ~verified & (np.abs(np.abs(zk[kc]) - 1.0) < tol) & \
+            (np.abs(lam[kc, kl].real) < tol * np.maximum(1.0, np.abs(lam[kc, kl])))
+        alone[idx[np.unique(which[doubtful])]] = True
+        wv, tv, ww = which[verified], t[verified], w[verified]
+        best, best_w = np.full(idx.size, math.inf), np.full(idx.size, math.nan)
+        np.minimum.at(best, wv, tv)  # the smallest verified delay of each case, and its frequency
+        hit = tv == best[wv]
+        best_w[wv[hit]] = ww[hit]
+        found = np.isfinite(best)
+        tau_c[idx[found]] = best[found] / scale[found]
+        omega_c[idx[found]] = best_w[found] * scale[found]
+    alone |= np.isnan(tau_c)  # no verified crossing: the certificate (or the error) is per case
+    for k in np.nonzero(alone)[0]:
+        tau_c[k], omega_c[k] = delay_margin_exact(A0[k], A1[k], tol)
+    return tau_c, omega_c

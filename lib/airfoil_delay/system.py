@@ -121,7 +121,8 @@ class DelayMargin(tuple):
     """The critical delay of a :class:`DelaySystem` and how it was found.
 
     A tuple ``(tau_c, omega_c)`` (so ``tau_c, omega_c = margin`` and arrays of margins
-    work as before) that also names its ``method``.
+    work as before) that also names its ``method``. For many cases at once
+    (``delay_margin_exact`` on stacks) the two entries are arrays of one shape.
 
     Attributes
     ----------
@@ -144,7 +145,11 @@ class DelayMargin(tuple):
     """
 
     def __new__(cls, tau_c, omega_c, method):
-        self = super().__new__(cls, (float(tau_c), float(omega_c)))
+        if np.ndim(tau_c) or np.ndim(omega_c):  # many cases: arrays of one shape
+            pair = (np.asarray(tau_c, dtype=float), np.asarray(omega_c, dtype=float))
+        else:
+            pair = (float(tau_c), float(omega_c))
+        self = super().__new__(cls, pair)
         self.method = str(method)
         return self
 
@@ -161,13 +166,15 @@ class DelayMargin(tuple):
 
     @property
     def stable_for_all_delays(self):
-        """Whether no delay destabilises (``tau_c`` is inf)."""
-        return math.isinf(self[0])
+        """Whether no delay destabilises (``tau_c`` is inf; an array for many cases)."""
+        return np.isinf(self[0]) if np.ndim(self[0]) else math.isinf(self[0])
 
     def __repr__(self):
         return f"DelayMargin(tau_c={self[0]!r}, omega_c={self[1]!r}, method={self.method!r})"
 
     def __str__(self):
+        if np.ndim(self[0]):
+            return f"{np.size(self[0])} delay margins ({self.method})"
         if self.stable_for_all_delays:
             return f"stable for every delay ({self.method})"
         return f"tau_c = {self[0]:.6g} s, omega_c = {self[1]:.6g} rad/s ({self.method})"

@@ -16,7 +16,6 @@ from ..model import state_space
 from ..placement import paper_poles, perturbed_poles, place_knv0
 from ..simulation import measure_oscillation, simulate
 from ..spectrum import dde_roots, track_dde_roots
-from ..system import DelaySystem
 from ..taylor import taylor_eigenvalues, track_primary
 
 __all__ = ["Fig3Data", "fig3_data", "Fig5Data", "fig5_data", "Fig6Data", "fig6_data",
@@ -238,8 +237,9 @@ def perturbation_data(V=30.0, gamma=-1.0, n=100, eps_max=1e-8, sweeps=5, seed=0,
     for kind in ("deterministic", "rotated"):
         G = [place_knv0(A, B, perturbed_poles(poles, e), sweeps,
                         rotate=rng if kind == "rotated" else None).G for e in eps]
-        margins = np.array([delay_margin_exact(*DelaySystem.closed_loop(A, B, g)) for g in G])
-        gains[kind], tau[kind], omega[kind] = np.array(G), margins[:, 0], margins[:, 1]
+        G = np.array(G)
+        tau[kind], omega[kind] = delay_margin_exact(A, -B @ G)  # all gains at once (batched)
+        gains[kind] = G
     return PerturbationData(eps, float(abs(poles[0].imag)), gains, tau, omega)
 
 
@@ -278,21 +278,22 @@ def parametric_data(gammas=(-0.5, -1.0, -2.0), speeds=np.linspace(25, 60, 50), s
 
     rng = np.random.default_rng(seed)
     cases = [(g, float(V)) for g in gammas for V in speeds]
-    Vs, gs, taus, omegas, systems = [], [], [], [], []
+    Vs, gs, A0s, A1s = [], [], [], []
     for g, V in progress(cases, "Fig. 13 speeds x gammas", min_items=10):
         A, B = state_space(V, params)
         poles = paper_poles(A, g)
-        for _ in range(int(starts)):
-            G = place_knv0(A, B, poles, sweeps, rotate=rng).G
-            system = DelaySystem.closed_loop(A, B, G)
-            tau, omega = delay_margin_exact(*system)
-            Vs.append(V), gs.append(g), taus.append(tau), omegas.append(omega)
-            systems.append(system)
+        G = np.array([place_knv0(A, B, poles, sweeps, rotate=rng).G for _ in range(int(starts))])
+        Vs += [V] * len(G)
+        gs += [g] * len(G)
+        A0s.append(np.broadcast_to(A, (len(G),) + A.shape))
+        A1s.append(-B @ G)
+    A0s, A1s = np.concatenate(A0s), np.concatenate(A1s)
+    taus, omegas = delay_margin_exact(A0s, A1s)  # the 15,000 margins at once (batched)
     sample = rng.choice(len(taus), size=min(n_check, len(taus)), replace=False)
     hybrid = []
     for k in sample:
         try:
-            hybrid.append(critical_delay_hybrid(*systems[k]).tau_c)
+            hybrid.append(critical_delay_hybrid(A0s[k], A1s[k]).tau_c)
         except ValueError:
             hybrid.append(math.nan)
     return ParametricData(np.array(Vs), np.array(gs), np.array(taus), np.array(omegas),
