@@ -7,11 +7,12 @@ KERNEL := airfoil-delay
 STAMP  := $(VENV)/.installed
 NOTEBOOKS := $(sort $(wildcard notebooks/[0-9]*.ipynb))
 
-.PHONY: help venv figures update-notebooks test bench errata clean distclean
+.PHONY: help venv figures update-notebooks test test-fast bench errata clean distclean
 
 help:
 	@echo "make figures          run every notebook headlessly: figures/, data/computed/"
 	@echo "make test             unit tests, regression of published numbers, nbval"
+	@echo "make test-fast        unit tests, regression and doctests, no notebook executed"
 	@echo "make bench            benchmarks (timings printed, never asserted)"
 	@echo "make errata           what the errata would change (write: python -m airfoil_delay.paper.errata --write)"
 	@echo "make update-notebooks refresh the stored notebook outputs that nbval compares"
@@ -36,6 +37,9 @@ update-notebooks: $(STAMP)
 
 test: $(STAMP)
 	MPLBACKEND=Agg $(BIN)/python -m pytest
+
+test-fast: $(STAMP)
+	MPLBACKEND=Agg $(BIN)/python -m pytest -m "not notebook" tests lib/airfoil_delay
 
 bench: $(STAMP)
 	OPENBLAS_NUM_THREADS=1 $(BIN)/python benchmarks/run.py

@@ -116,6 +116,7 @@ def test_readme_status_table_covers_every_result():
         assert "reproduced" in row or "inputs:" in row, row
 
 
+@pytest.mark.notebook
 def test_papermill_rerun_with_other_parameters(tmp_path):
     """The README's recipe: another speed runs, writes to build/custom, leaves figures/ alone."""
     papermill = Path(sys.executable).parent / "papermill"
@@ -153,11 +154,13 @@ def scratch_root(tmp_path):
     return root
 
 
+@pytest.mark.notebook
 def test_an_unknown_parameter_is_an_error(tmp_path, scratch_root):
     run = _papermill(tmp_path, "02_table02_lqr_v30.ipynb", "-p", "Vinf", "40", root=scratch_root)
     assert run.returncode != 0 and "unknown parameter Vinf" in (run.stdout + run.stderr)
 
 
+@pytest.mark.notebook
 def test_the_paper_setting_however_spelled_writes_the_same_bytes(tmp_path, scratch_root):
     before = (scratch_root / "data/computed/table2.json").read_bytes()
     run = _papermill(tmp_path, "02_table02_lqr_v30.ipynb", "-p", "V", "30", "-y", "airfoil: {m: 2.049}",
@@ -166,6 +169,7 @@ def test_the_paper_setting_however_spelled_writes_the_same_bytes(tmp_path, scrat
     assert (scratch_root / "data/computed/table2.json").read_bytes() == before
 
 
+@pytest.mark.notebook
 def test_a_figure_parameter_off_the_paper_leaves_the_paper_figure_alone(tmp_path, scratch_root):
     run = _papermill(tmp_path, "01_fig02_uncontrolled_stability.ipynb", "-p", "V_max", "40",
                      "-p", "dV", "2.0", root=scratch_root)
@@ -175,6 +179,7 @@ def test_a_figure_parameter_off_the_paper_leaves_the_paper_figure_alone(tmp_path
     assert "Not the paper's setting (V_max = 40" in (tmp_path / "out.ipynb").read_text(encoding="utf-8")
 
 
+@pytest.mark.notebook
 def test_an_interrupted_run_stops_and_leaves_the_stored_notebook_whole(tmp_path, scratch_root):
     nb = tmp_path / "22_fig13_parametric_study.ipynb"
     shutil.copy(ROOT / "notebooks" / nb.name, nb)
@@ -201,6 +206,7 @@ def test_readme_library_example_runs():
     assert namespace["p"].margin().method == "hybrid order 6" and not namespace["run"].paper
 
 
+@pytest.mark.notebook
 def test_a_custom_run_beyond_the_paper_writes_one_named_folder(tmp_path, scratch_root):
     """Notebook 09 to 80 m/s (past the speed where the pair 3,4 stops oscillating) with a custom
     Q given as a mapping through papermill -y: it completes, and everything it writes is in one folder, with its setting."""
@@ -248,6 +254,7 @@ def test_readme_how_do_i_recipes_run(tmp_path, monkeypatch, capsys):
     assert (tmp_path / "my_response.png").stat().st_size > 10_000
 
 
+@pytest.mark.notebook
 def test_run_notebooks_prints_only_what_concerns_the_reader(tmp_path, scratch_root):
     """make figures' runner: no kernel transport warning, no progress noise, one line a notebook."""
     run = subprocess.run([sys.executable, str(ROOT / "tools" / "run_notebooks.py"), "--out", str(tmp_path),
