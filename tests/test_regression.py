@@ -46,7 +46,7 @@ def test_published_numbers_match_or_are_errata(result):
 
 def test_library_agrees_with_the_independent_reference(result):
     """The 'exact' values of the errata come from here: both methods agree to 1e-9."""
-    if not result.same_quantity_reference:
+    if not result.spec.same_quantity_reference:
         pytest.skip("its reference rows hold the true delay margin, not the same quantity")
     meta = load_table(result.table)
     ref = reproduce(result.id, reference=True)

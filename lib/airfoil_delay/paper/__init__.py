@@ -10,9 +10,9 @@ It imports the numerical core (:mod:`airfoil_delay`) and is never imported by it
 True
 """
 from .figures import absolute
-from .items import Item, Rows, Run
+from .items import Item, Run
 from .registry import ITEMS, RESULTS, clear_caches, item, items, owner, parameters, reproduce, run
-from .results import Result
+from .results import Result, Rows
 
 __all__ = ["Item", "Rows", "Run", "Result", "ITEMS", "RESULTS", "item", "items", "run",
            "parameters", "reproduce", "owner", "absolute", "clear_caches"]

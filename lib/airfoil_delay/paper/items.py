@@ -11,13 +11,12 @@ import copy
 import dataclasses
 import functools
 import hashlib
-import inspect
 import json
 import re
 
 from .figures import save as save_figure
 from .paths import custom_dir, output_dir, relative, write_atomic
-from .results import Result, round_sig, same_setting
+from .results import Result, Rows, round_sig, same_setting
 
 __all__ = ["Item", "Rows", "Run", "KINDS"]
 
@@ -25,62 +24,6 @@ __all__ = ["Item", "Rows", "Run", "KINDS"]
 #: the paper does not print (``supplement``) and questions beyond it (``extension``;
 #: numbered from 30, exempt from the paper's counts).
 KINDS = ("figure", "table", "supplement", "extension")
-
-
-@dataclasses.dataclass(frozen=True)
-class Rows:
-    """Rows compared with one published table (``"text"`` for quoted numbers).
-
-    Attributes
-    ----------
-    table : str
-        The published table in ``data/published``.
-    func : callable
-        ``func(**kwargs)`` returns the rows; a ``func`` that takes ``reference``
-        recomputes them by independent methods when it is True.
-    kwargs : callable, optional
-        The item's setting -> the keyword arguments of ``func`` (default: the
-        setting's entries that ``func`` takes).
-    quote_group : str, optional
-        For quotes: the ``result`` field of the quotes of ``data/published/text.json``
-        these rows give.
-    same_quantity_reference : bool
-        Whether ``reference=True`` gives the same quantities (else the exact margin
-        beside a prediction).
-    exact : str, optional
-        For rows that are themselves computed by an exact method (no independent one
-        exists), that method, which the errata quote.
-    """
-
-    table: str
-    func: object
-    kwargs: object = None
-    quote_group: str = None
-    same_quantity_reference: bool = False
-    exact: str = None
-
-    @property
-    def has_reference(self):
-        """Whether ``func`` has an independent method (takes ``reference``)."""
-        return "reference" in inspect.signature(self.func).parameters
-
-    def arguments(self, setting, **override):
-        """Every keyword argument of ``func`` for an item's setting, in ``func``'s order
-        (those the setting does not give keep ``func``'s defaults)."""
-        params = {k: p for k, p in inspect.signature(self.func).parameters.items() if k != "reference"}
-        given = dict(self.kwargs(setting)) if self.kwargs is not None \
-            else {k: v for k, v in setting.items() if k in params}
-        unknown = set(override) - set(params)
-        if unknown:
-            raise ValueError(f"{self.func.__name__} takes {', '.join(params)}, "
-                             f"not {', '.join(sorted(unknown))}")
-        given.update(override)
-        return {k: given.get(k, p.default) for k, p in params.items()}
-
-    def defaults(self):
-        """``func``'s own defaults (the paper's setting, in the one form it is saved in)."""
-        return {k: list(p.default) if isinstance(p.default, (range, tuple)) else p.default
-                for k, p in inspect.signature(self.func).parameters.items() if k != "reference"}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -307,5 +250,4 @@ def _result(result_id, spec, setting, paper, reference):
         rows = spec.func(**setting, **({"reference": True} if reference else {}))
     else:
         rows = copy.deepcopy(_cached(spec.func, key, reference))
-    return Result(result_id, spec.table, rows, setting, paper, spec.defaults(), func=spec.func,
-                  quote_group=spec.quote_group, same_quantity_reference=spec.same_quantity_reference)
+    return Result(result_id, spec.table, rows, setting, paper, spec.defaults(), spec)

@@ -25,7 +25,7 @@ from .published import load_table
 from .regression import compare_rows, format_checks
 from .tables import render, render_html, render_versus
 
-__all__ = ["Result", "params_of", "same_setting", "PAPER_SPEEDS", "pair", "prediction_row", "round_sig"]
+__all__ = ["Result", "Rows", "params_of", "same_setting", "PAPER_SPEEDS", "pair", "prediction_row", "round_sig"]
 
 #: The speeds of Tables 4-6, m/s.
 PAPER_SPEEDS = tuple(range(25, 61))
@@ -106,6 +106,62 @@ def round_sig(x, sig=10):
     return x
 
 
+@dataclasses.dataclass(frozen=True)
+class Rows:
+    """Rows compared with one published table (``"text"`` for quoted numbers).
+
+    Attributes
+    ----------
+    table : str
+        The published table in ``data/published``.
+    func : callable
+        ``func(**kwargs)`` returns the rows; a ``func`` that takes ``reference``
+        recomputes them by independent methods when it is True.
+    kwargs : callable, optional
+        The item's setting -> the keyword arguments of ``func`` (default: the
+        setting's entries that ``func`` takes).
+    quote_group : str, optional
+        For quotes: the ``result`` field of the quotes of ``data/published/text.json``
+        these rows give.
+    same_quantity_reference : bool
+        Whether ``reference=True`` gives the same quantities (else the exact margin
+        beside a prediction).
+    exact : str, optional
+        For rows that are themselves computed by an exact method (no independent one
+        exists), that method, which the errata quote.
+    """
+
+    table: str
+    func: object
+    kwargs: object = None
+    quote_group: str = None
+    same_quantity_reference: bool = False
+    exact: str = None
+
+    @property
+    def has_reference(self):
+        """Whether ``func`` has an independent method (takes ``reference``)."""
+        return "reference" in inspect.signature(self.func).parameters
+
+    def arguments(self, setting, **override):
+        """Every keyword argument of ``func`` for an item's setting, in ``func``'s order
+        (those the setting does not give keep ``func``'s defaults)."""
+        params = {k: p for k, p in inspect.signature(self.func).parameters.items() if k != "reference"}
+        given = dict(self.kwargs(setting)) if self.kwargs is not None \
+            else {k: v for k, v in setting.items() if k in params}
+        unknown = set(override) - set(params)
+        if unknown:
+            raise ValueError(f"{self.func.__name__} takes {', '.join(params)}, "
+                             f"not {', '.join(sorted(unknown))}")
+        given.update(override)
+        return {k: given.get(k, p.default) for k, p in params.items()}
+
+    def defaults(self):
+        """``func``'s own defaults (the paper's setting, in the one form it is saved in)."""
+        return {k: list(p.default) if isinstance(p.default, (range, tuple)) else p.default
+                for k, p in inspect.signature(self.func).parameters.items() if k != "reference"}
+
+
 @dataclasses.dataclass
 class Result:
     """Computed rows of one result, with what is needed to compare and save them.
@@ -124,15 +180,9 @@ class Result:
         Whether they are the paper's (only then is the comparison meaningful).
     defaults : dict
         The paper's setting, in the one form it is saved in.
-    func : callable
-        ``func(**setting)`` gives the rows (with ``reference=True``, where it takes it,
-        by the independent methods, for :meth:`versus_exact`).
-    quote_group : str
-        For quotes of the text (``table == "text"``): the ``result`` field of the
-        quotes that belong here.
-    same_quantity_reference : bool
-        Whether the ``reference=True`` rows hold the same quantities by other methods
-        (else they hold the exact delay margin beside a prediction).
+    spec : Rows
+        How the rows are computed (its ``func`` recomputes them, by the independent
+        methods with ``reference=True``, for :meth:`versus_exact`) and compared.
     folder : path, optional
         Where :meth:`save` writes when the setting is not the paper's (a run's folder).
     """
@@ -143,9 +193,7 @@ class Result:
     setting: dict
     paper_setting: bool
     defaults: dict = None
-    func: object = None
-    quote_group: str = None
-    same_quantity_reference: bool = False
+    spec: Rows = None
     folder: object = None
 
     def meta(self):
@@ -159,7 +207,7 @@ class Result:
         checks = compare_rows(self.table, self.rows)
         if self.table == "text":  # only the quotes that belong to this result
             mine = {f"{r['quantity']} | value" for r in self.meta()["rows"]
-                    if r["result"] == self.quote_group}
+                    if r["result"] == self.spec.quote_group}
             checks = [c for c in checks if c.key in mine]
         return checks
 
@@ -200,11 +248,11 @@ class Result:
     def versus_exact(self, columns=("tau_c", "omega_c")):
         """The rows beside the independent reference (for Tables 3 and 6, the exact
         delay margin), with the difference per row."""
-        if "reference" not in inspect.signature(self.func).parameters:
+        if not self.spec.has_reference:
             raise ValueError(f"{self.id} has no independent method to compare with")
-        reference = self.func(reference=True, **self.setting)
+        reference = self.spec.func(reference=True, **self.setting)
         return render_versus(self.table, self.rows, reference, columns,
-                             names=("library", "reference") if self.same_quantity_reference
+                             names=("library", "reference") if self.spec.same_quantity_reference
                              else ("hybrid", "exact"))
 
     def gain_agreement(self):
@@ -226,7 +274,7 @@ class Result:
         """The published rows this result is compared with (quotes: ``{quantity: value}``)."""
         rows = self.meta()["rows"]
         if self.table == "text":
-            return {r["quantity"]: r["value"] for r in rows if r["result"] == self.quote_group}
+            return {r["quantity"]: r["value"] for r in rows if r["result"] == self.spec.quote_group}
         return rows
 
     def save(self):
