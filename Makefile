@@ -6,6 +6,8 @@ BIN    := $(VENV)/bin
 KERNEL := airfoil-delay
 STAMP  := $(VENV)/.installed
 NOTEBOOKS := $(sort $(wildcard notebooks/[0-9]*.ipynb))
+# Notebooks run at once by make figures / update-notebooks (each its own single-threaded kernel).
+JOBS   ?= 2
 
 .PHONY: help venv figures update-notebooks test test-fast bench errata clean distclean
 
@@ -29,11 +31,11 @@ $(STAMP): environment.txt lib/pyproject.toml
 venv: $(STAMP)
 
 figures: $(STAMP)
-	MPLBACKEND=Agg $(BIN)/python tools/run_notebooks.py --out build/notebooks $(NOTEBOOKS)
+	MPLBACKEND=Agg OPENBLAS_NUM_THREADS=1 $(BIN)/python tools/run_notebooks.py --out build/notebooks --jobs $(JOBS) $(NOTEBOOKS)
 	$(BIN)/python -m airfoil_delay.paper.report
 
 update-notebooks: $(STAMP)
-	MPLBACKEND=Agg $(BIN)/python tools/run_notebooks.py --in-place $(NOTEBOOKS)
+	MPLBACKEND=Agg OPENBLAS_NUM_THREADS=1 $(BIN)/python tools/run_notebooks.py --in-place --jobs $(JOBS) $(NOTEBOOKS)
 
 test: $(STAMP)
 	MPLBACKEND=Agg $(BIN)/python -m pytest

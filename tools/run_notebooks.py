@@ -1,6 +1,6 @@
-"""Run the notebooks headlessly with papermill, in order, stopping at the first failure.
+"""Run the notebooks headlessly with papermill, reported in order, stopping at the first failure.
 
-    python tools/run_notebooks.py --out build/notebooks notebooks/*.ipynb   # make figures
+    python tools/run_notebooks.py --out build/notebooks --jobs 2 notebooks/*.ipynb   # make figures
     python tools/run_notebooks.py --in-place notebooks/*.ipynb              # make update-notebooks
 
 ``--out`` writes executed copies elsewhere, leaving the stored outputs that nbval
@@ -10,7 +10,8 @@ only what the notebooks print.
 
 Each notebook is executed into a temporary file and renamed into place only when
 it ran to the end, so an interrupted or failed run never leaves a notebook without
-its outputs. While the run lasts, ``data/computed/.incomplete`` says so (the
+its outputs. ``--jobs N`` runs N notebooks at once, each in its own kernel (they share
+no state); their reports and outputs are those of a run one by one. While the run lasts, ``data/computed/.incomplete`` says so (the
 figures and data written so far are a partial set); Ctrl-C stops the run with
 status 130.
 """
@@ -18,6 +19,7 @@ import argparse
 import os
 import sys
 import time
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import nbformat
@@ -42,46 +44,70 @@ def strip_run_metadata(path):
     nbformat.write(nb, path)
 
 
+def _execute(nb, tmp):
+    """Run one notebook into ``tmp``: ``("ok" | "failed" | "interrupted", error, seconds)``."""
+    start = time.perf_counter()
+    try:
+        pm.execute_notebook(str(nb), str(tmp), kernel_name=KERNEL, cwd=str(nb.parent),
+                            progress_bar=False, log_output=False, extra_arguments=KERNEL_ARGUMENTS)
+    except KeyboardInterrupt:
+        return "interrupted", None, time.perf_counter() - start
+    except pm.PapermillExecutionError as err:
+        return ("interrupted" if err.ename == "KeyboardInterrupt" else "failed"), err, \
+            time.perf_counter() - start
+    return "ok", None, time.perf_counter() - start
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     where = parser.add_mutually_exclusive_group(required=True)
     where.add_argument("--out", type=Path, help="folder for the executed copies")
     where.add_argument("--in-place", action="store_true", help="refresh the stored outputs")
+    parser.add_argument("--jobs", type=int, default=1,
+                        help="notebooks run at once, each in its own kernel (default 1)")
     parser.add_argument("notebooks", nargs="+", type=Path)
     args = parser.parse_args(argv)
+    if args.jobs < 1:
+        parser.error("--jobs must be >= 1")
     if args.out:
         args.out.mkdir(parents=True, exist_ok=True)
     marker = computed_dir() / ".incomplete"
     marker.write_text("a run of tools/run_notebooks.py has not finished: the outputs are a "
                       "partial set\n", encoding="utf-8")
     total = len(args.notebooks)
-    for i, nb in enumerate(args.notebooks, 1):
-        target = nb if args.in_place else args.out / nb.name
-        tmp = target.with_name(f".{target.name}.running.ipynb")
-        start = time.perf_counter()
-        print(f"[{i}/{total}] {nb} ...", end=" ", flush=True)
-        try:
-            pm.execute_notebook(str(nb), str(tmp), kernel_name=KERNEL, cwd=str(nb.parent),
-                                progress_bar=False, log_output=False, extra_arguments=KERNEL_ARGUMENTS)
-        except KeyboardInterrupt:
-            tmp.unlink(missing_ok=True)
-            print(f"interrupted: {nb} and the notebooks after it did not run", file=sys.stderr)
-            return 130
-        except pm.PapermillExecutionError as err:
-            tmp.unlink(missing_ok=True)
-            if err.ename == "KeyboardInterrupt":
+    targets = [nb if args.in_place else args.out / nb.name for nb in args.notebooks]
+    temps = [t.with_name(f".{t.name}.running.ipynb") for t in targets]
+    pool = ThreadPoolExecutor(max_workers=args.jobs)
+    futures = [pool.submit(_execute, nb, tmp) for nb, tmp in zip(args.notebooks, temps)]
+    status = 0
+    try:
+        for i, (nb, target, tmp, fut) in enumerate(zip(args.notebooks, targets, temps, futures), 1):
+            print(f"[{i}/{total}] {nb} ...", end=" ", flush=True)  # in order, whatever ran first
+            outcome, err, seconds = fut.result()
+            if outcome == "interrupted":
                 print(f"interrupted: {nb} and the notebooks after it did not run", file=sys.stderr)
-                return 130
-            print("FAILED")
-            print(f"\n{nb} failed in cell [{err.exec_count}]:\n{err.ename}: {err.evalue}",
-                  file=sys.stderr)
-            return 1
-        if args.in_place:
-            strip_run_metadata(tmp)
-        os.replace(tmp, target)
-        print(f"ok ({time.perf_counter() - start:.1f} s)")
-    marker.unlink(missing_ok=True)
-    return 0
+                status = 130
+                break
+            if outcome == "failed":
+                print("FAILED")
+                print(f"\n{nb} failed in cell [{err.exec_count}]:\n{err.ename}: {err.evalue}",
+                      file=sys.stderr)
+                status = 1
+                break
+            if args.in_place:
+                strip_run_metadata(tmp)
+            os.replace(tmp, target)
+            print(f"ok ({seconds:.1f} s)")
+    except KeyboardInterrupt:
+        print("interrupted: the notebooks not reported ok did not run", file=sys.stderr)
+        status = 130
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
+        for tmp in temps:
+            tmp.unlink(missing_ok=True)
+    if status == 0:
+        marker.unlink(missing_ok=True)
+    return status
 
 
 if __name__ == "__main__":
