@@ -88,11 +88,16 @@ def main():
     rows.append(("Table 6 (36 speeds: LQR design + hybrid)", best(table6, repeat=2),
                  "target <= 5 s"))
     tau = 1.01 * delay_margin_exact(A0, A1)[0]
-    rows.append(("2 s response at tau_c (1 + chi), method of steps + DOP853",
-                 best(lambda: simulate(A0, A1, tau, 2.0), repeat=3), "target <= 1 s"))
-    coarse, fine = simulate(A0, A1, tau, 2.0), simulate(A0, A1, tau, 2.0, rtol=1e-11, atol=1e-15)
-    err = np.abs(coarse.y - fine.y).max() / np.abs(fine.y).max()
-    rows.append(("  its error against a run at 10x finer tolerance", 0.0, f"relative {err:.1e}"))
+    exact = simulate(A0, A1, tau, 2.0)
+    dt = exact.t[1] - exact.t[0]
+    t_exact = best(lambda: simulate(A0, A1, tau, 2.0), repeat=3)
+    rows.append(("2 s response at tau_c (1 + chi), exact method (matrix exponentials)", t_exact, "1.00 x"))
+    for rtol, atol in ((1e-6, 1e-10), (1e-8, 1e-12), (1e-10, 1e-14), (1e-12, 1e-16)):
+        run = simulate(A0, A1, tau, 2.0, dt=dt, rtol=rtol, atol=atol, method="dop853")
+        err = np.abs(run.y - exact.y[:len(run.y)]).max() / np.abs(exact.y).max()
+        t = best(lambda: simulate(A0, A1, tau, 2.0, dt=dt, rtol=rtol, atol=atol, method="dop853"), repeat=2)
+        rows.append((f"  DOP853 at rtol {rtol:.0e} (error {err:.1e} against exact)", t,
+                     f"{t / t_exact:5.1f} x the exact method"))
     A, B = state_space(30.0)
     poles = paper_poles(A)
     rows.append(("one robust placement (KNV method 0, 5 sweeps)",

@@ -93,10 +93,13 @@ def test_control_effort_is_the_delayed_feedback():
     tau = 0.5 * delay_margin_exact(*d.system).tau_c
     s = simulate(*d.system, tau, 0.2, G=d.G, dt=0.0001)
     assert s.u.shape == (s.t.size, 2)
-    later = s.t > tau
+    later, before = s.t > tau * (1 + 1e-9), s.t < tau * (1 - 1e-9)
     lagged = np.array([np.interp(s.t[later] - tau, s.t, s.y[:, j]) for j in range(4)]).T
     np.testing.assert_allclose(s.u[later], -lagged @ d.G.T, rtol=1e-4, atol=1e-6 * np.abs(s.u).max())
-    np.testing.assert_allclose(s.u[~later], 0.0)
+    np.testing.assert_allclose(s.u[before], 0.0)
+    for method in ("exact", "dop853"):  # at t = tau the delayed state is y(0)
+        r = simulate(*d.system, tau, 0.2, G=d.G, dt=tau / 10, method=method)
+        np.testing.assert_allclose(r.u[10], -d.G @ r.y[0], rtol=1e-9)
     with pytest.raises(ValueError, match="G must have 4 columns"):
         simulate(*d.system, tau, 0.2, G=np.ones((2, 3)))
 
@@ -107,3 +110,23 @@ def test_dde_roots_order_positive_frequency_first():
         r = dde_roots(A0, A1, tau, n_roots=4)
         assert np.all(np.diff(r.real) <= 1e-9 * np.abs(r).max())
         assert r[0].imag > 0 and r[1] == pytest.approx(np.conj(r[0]), rel=1e-8)
+
+
+def test_exact_method_is_exact_and_agrees_with_dop853():
+    """x' = -x(t - 1) with x = 1 before 0 is a piecewise polynomial: x(3) = -1/6, x(2.5) =
+    -19/48; on the airfoil the exact method and DOP853 at tight tolerance agree to 1e-9."""
+    s = simulate([[0.0]], [[-1.0]], 1.0, 3.0, y0=[1.0], history=[1.0], dt=0.01)
+    assert s.method == "exact" and abs(s.y[-1, 0] + 1 / 6) < 1e-14 and abs(s.y[250, 0] + 19 / 48) < 1e-14
+    d = design_lqr(30.0)
+    tau = 1.01 * delay_margin_exact(*d.system).tau_c
+    exact = simulate(*d.system, tau, 2.0)
+    step = exact.t[1] - exact.t[0]
+    assert step <= 2.0 / 4000 and abs(tau / step - round(tau / step)) < 1e-9  # aligned with tau
+    ref = simulate(*d.system, tau, 2.0, dt=step, rtol=1e-12, atol=1e-16, method="dop853")
+    k = min(len(ref.t), len(exact.t))
+    np.testing.assert_allclose(exact.y[:k], ref.y[:k], atol=1e-9 * np.abs(ref.y).max())
+    short = simulate(*d.system, 0.0005, 0.5, dt=0.01, G=d.G)  # a delay below the output step
+    fine = simulate(*d.system, 0.0005, 0.5, dt=0.0005, G=d.G)
+    np.testing.assert_allclose(short.u, fine.u[::20], rtol=1e-12, atol=1e-18)
+    with pytest.raises(ValueError, match="history function"):
+        simulate(*d.system, tau, 0.1, history=lambda t: np.zeros(4), method="exact")

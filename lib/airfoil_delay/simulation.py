@@ -3,7 +3,10 @@
 The paper checks each predicted tau_c by integrating the delayed system just below
 and just above it, ``tau = tau_c (1 -+ chi)`` (Sec. 4.1, Figs. 4 and 11).
 
-:func:`simulate` uses the method of steps: on each interval ``[k tau, (k + 1) tau]``
+By default (a zero or constant history) :func:`simulate` solves it in closed form: with
+constant coefficients the pieces ``y(k tau + u)``, ``0 <= u <= tau``, obey a block
+bidiagonal linear ODE, so on a grid aligned with the delay each sample is a sum of matrix
+exponentials applied to earlier samples (exact to rounding). Otherwise it uses the method of steps: on each interval ``[k tau, (k + 1) tau]``
 the delayed term is a known function, the dense output of the previous interval,
 and the resulting ODE is solved by the 8th-order Dormand-Prince method (DOP853,
 ``scipy.integrate.solve_ivp``) with its 7th-order dense output. Every interval
@@ -14,6 +17,7 @@ import dataclasses
 import math
 
 import numpy as np
+import scipy.linalg
 from scipy.integrate import solve_ivp
 
 from ._validation import finite_array, finite_scalar
@@ -29,7 +33,8 @@ class Simulation:
     Attributes
     ----------
     t : (N,) ndarray
-        Output times, s (uniform, step ``dt``, from 0 to ``t_end``).
+        Output times, s, uniform from 0 to about ``t_end``: step ``dt`` (``"dop853"``), or
+        ``tau / ceil(tau / dt)`` so that the grid is aligned with the delay (``"exact"``).
     y : (N, n) ndarray
         The state at those times (for the airfoil ``[h, alpha, h_dot, alpha_dot]``).
     tau : float
@@ -38,6 +43,8 @@ class Simulation:
     u : (N, m) ndarray or None
         The control effort ``u(t) = -G y(t - tau)`` when the gain ``G`` was given
         (the delayed state from the integrator's dense output, not interpolated).
+    method : str
+        ``"exact"`` or ``"dop853"`` (see :func:`simulate`).
     """
 
     t: np.ndarray
@@ -46,6 +53,7 @@ class Simulation:
     rtol: float
     atol: float
     u: np.ndarray = None
+    method: str = "dop853"
 
 
 #: Largest number of delay intervals ``t_end / tau`` integrated (one DOP853 run each).
@@ -60,7 +68,8 @@ def default_y0(n, displacements=None):
     return y0
 
 
-def simulate(A0, A1, tau, t_end, y0=None, dt=None, history=None, rtol=1e-10, atol=1e-14, G=None):
+def simulate(A0, A1, tau, t_end, y0=None, dt=None, history=None, rtol=1e-10, atol=1e-14, G=None,
+             method=None):
     """Integrate the linear delay equation from ``t = 0`` to ``t_end``.
 
     Parameters
@@ -82,6 +91,13 @@ def simulate(A0, A1, tau, t_end, y0=None, dt=None, history=None, rtol=1e-10, ato
     G : (m, n) array_like, optional
         The feedback gain of the loop (``A1 = -B G``): the result then holds the
         control effort ``u(t) = -G y(t - tau)``.
+    method : {"exact", "dop853"}, optional
+        ``"exact"`` (the default for a zero or constant history): the method of steps in
+        closed form, matrix exponentials on a grid aligned with the delay (the output step
+        is ``tau / ceil(tau / dt)``, at most ``dt``); exact to rounding (x' = -x(t - 1):
+        1e-16) and much faster. ``"dop853"`` (the default for a history function):
+        DOP853 on every delay interval with ``rtol``, ``atol`` (relative error about 1e-10
+        at the defaults), on the uniform grid of step ``dt``.
 
     Returns
     -------
@@ -97,8 +113,8 @@ def simulate(A0, A1, tau, t_end, y0=None, dt=None, history=None, rtol=1e-10, ato
     Examples
     --------
     >>> s = simulate([[0.0]], [[-1.0]], 1.0, 3.0, y0=[1.0], history=[1.0], dt=0.5)
-    >>> round(float(s.y[-1, 0]), 10)          # x' = -x(t - 1), x = 1 for t <= 0: -1/6
-    -0.1666666667
+    >>> abs(float(s.y[-1, 0]) + 1 / 6) < 1e-15, s.method  # x' = -x(t - 1), x = 1 for t <= 0: -1/6
+    (True, 'exact')
     >>> s = simulate([[0.0]], [[-1.0]], 1.0, 3.0, y0=[1.0], history=[1.0], dt=0.5, G=[[1.0]])
     >>> s.u[:3, 0].tolist()                   # u = -G x(t - 1): the history, then 1 - t
     [-1.0, -1.0, -1.0]
@@ -132,10 +148,28 @@ def simulate(A0, A1, tau, t_end, y0=None, dt=None, history=None, rtol=1e-10, ato
         if h.shape != (n,):
             raise ValueError(f"history must have {n} entries, got {h.shape[0]}")
         past = lambda t: h  # noqa: E731
+    constant = history is None or not callable(history)
+    method = ("exact" if constant else "dop853") if method is None else method
+    if method not in ("exact", "dop853"):
+        raise ValueError(f"method must be 'exact' or 'dop853', got {method!r}")
+    if method == "exact" and not constant:
+        raise ValueError("method='exact' needs a zero or constant history; a history function "
+                         "needs method='dop853'")
     if G is not None:
         G = finite_array("G", G, ndim=2)
         if G.shape[1] != n:
             raise ValueError(f"G must have {n} columns (one per state), got shape {G.shape}")
+    if method == "exact":
+        h = past(0.0)
+        t_fine, y_fine, stride, m = _exact(A0, A1, tau, t_end, y0, h, dt)
+        if not np.all(np.isfinite(y_fine)):
+            raise ValueError("the response overflowed (it grows faster than floating point can hold): "
+                             "shorten t_end")
+        u = None
+        if G is not None:  # y(t - tau) is the sample m steps back (the history before 0)
+            lagged = np.concatenate([np.broadcast_to(h, (min(m, t_fine.size), n)), y_fine])[:t_fine.size]
+            u = (-lagged @ G.T)[::stride]
+        return Simulation(t_fine[::stride], y_fine[::stride], tau, rtol, atol, u, "exact")
     t_out = np.arange(0.0, t_end + dt / 2, dt)
     y_out = np.empty((t_out.size, n))
 
@@ -151,7 +185,7 @@ def simulate(A0, A1, tau, t_end, y0=None, dt=None, history=None, rtol=1e-10, ato
     if G is not None:
         lagged = y_out if tau == 0 else np.array([_state_at(t - tau, pieces, past) for t in t_out])
         u = -lagged @ G.T
-    return Simulation(t_out, y_out, tau, rtol, atol, u)
+    return Simulation(t_out, y_out, tau, rtol, atol, u, "dop853")
 
 
 def _state_at(t, pieces, past):
@@ -267,3 +301,110 @@ def measure_oscillation(t, x, t_start=0.0):
     omega = math.pi / np.mean(np.diff(t_ext))
     sigma = np.polyfit(t_ext, np.log(amp), 1)[0]
     return Oscillation(float(sigma), float(omega), t_ext, amp)
+
+
+def _lag_exponential(A0, A1, delta, lags, with_history):
+    """``E_l(delta)`` (and ``G_l(delta) = int_0^delta E_l``) for l = 0..lags: the blocks
+    (0, l) of ``exp(T delta)``, ``T`` the lag generator ``(T w)_l = A0 w_l + A1 w_(l+1)``.
+
+    With ``with_history`` each lag carries an integrating companion (Van Loan), whose block
+    gives ``G_l``, the response to a constant forcing: that of a constant history.
+    """
+    n = A0.shape[0]
+    b = 2 * n if with_history else n
+    a0, a1 = np.zeros((b, b)), np.zeros((b, b))
+    a0[:n, :n], a1[:n, :n] = A0, A1
+    if with_history:
+        a0[:n, n:] = np.eye(n)
+    T = np.zeros(((lags + 1) * b, (lags + 1) * b))
+    for l in range(lags + 1):
+        T[l * b:(l + 1) * b, l * b:(l + 1) * b] = a0
+        if l < lags:
+            T[l * b:(l + 1) * b, (l + 1) * b:(l + 2) * b] = a1
+    first = scipy.linalg.expm(T * delta)[:b].reshape(b, lags + 1, b).transpose(1, 0, 2)
+    return first[:, :n, :n], (first[:, :n, n:] if with_history else None)
+
+
+#: Most lags kept by the exact method, and most steps summed at once within an interval.
+_MAX_LAGS, _CHUNK = 256, 256
+
+
+def _exact(A0, A1, tau, t_end, y0, h, dt):
+    """The method of steps in closed form on a grid of step ``delta = tau / m`` (``m`` the
+    smallest with ``delta <= dt``): for ``t`` in ``[J tau, (J + 1) tau)``
+
+        y(t + delta) = sum_{l=0..J} E_l(delta) y(t - l tau) + G_J(delta) A1 h,
+
+    every ``y(t - l tau)`` a sample already computed (the grid is aligned with tau) and
+    ``E_l``, ``G_l`` from one matrix exponential. The lags beyond which ``E_l`` is below
+    1e-18 of ``E_0`` (it falls like (|A1| delta)^l / l!) are dropped; should that need more
+    than 256 lags, delta is halved (and the output subsampled back). Within an interval the
+    recurrence is summed with the powers of ``E_0``, a few matrix products per interval.
+
+    Returns
+    -------
+    t, y : the grid (step tau / m) and the samples; with ``tau = 0``, ``exp((A0 + A1) dt)``.
+    stride : int
+        The output keeps every ``stride``-th sample (an output step of about ``dt``).
+    per_delay : int
+        Samples per delay (0 when ``tau = 0``).
+    """
+    n = A0.shape[0]
+    if tau == 0:
+        steps = int(math.floor(t_end / dt + 0.5))
+        step = scipy.linalg.expm((A0 + A1) * dt)
+        y = np.empty((steps + 1, n))
+        y[0] = y0
+        for i in range(steps):
+            y[i + 1] = step @ y[i]
+        return np.arange(steps + 1) * dt, y, 1, 0
+    m = max(1, math.ceil(tau / dt * (1 - 1e-12)))
+    refine = 1
+    while True:
+        delta = tau / (m * refine)
+        steps = int(math.floor(t_end / delta + 0.5))
+        intervals = steps // (m * refine) + 1
+        lags = min(intervals, 8)
+        while True:  # enough lags that the last is negligible (or every interval is covered)
+            E, Gh = _lag_exponential(A0, A1, delta, lags, bool(np.any(h)))
+            if lags >= intervals or np.abs(E[-1]).max() <= 1e-18 * np.abs(E[0]).max():
+                break
+            if lags >= _MAX_LAGS:
+                break
+            lags = min(intervals, 2 * lags)
+        if lags >= intervals or np.abs(E[-1]).max() <= 1e-18 * np.abs(E[0]).max():
+            break
+        refine *= 2
+    y = _exact_samples(E, Gh, A1 @ h, y0, m * refine, steps, lags)
+    # a delay shorter than dt: the grid (step tau / m = tau) is subsampled back to about dt
+    stride = refine * max(1, int(math.floor(dt / (tau / m) * (1 + 1e-12))))
+    return np.arange(steps + 1) * delta, y, stride, m * refine
+
+
+def _exact_samples(E, Gh, forcing, y0, m, steps, lags):
+    """The samples of :func:`_exact` from its lag exponentials (``m`` steps per interval)."""
+    n = y0.size
+    c = min(m, _CHUNK)
+    P = np.empty((c + 1, n, n))  # powers of E_0
+    P[0] = np.eye(n)
+    for j in range(1, c + 1):
+        P[j] = P[j - 1] @ E[0]
+    j, k = np.meshgrid(np.arange(c), np.arange(c), indexing="ij")
+    Q = np.where((k <= j)[..., None, None], P[np.clip(j - k, 0, c)], 0.0)  # Q[j, k] = E_0^(j - k)
+    y = np.empty((steps + 1, n))
+    y[0] = y0
+    for J in range(steps // m + 1):
+        stop = min((J + 1) * m, steps)
+        for first in range(J * m, stop, c):  # steps first .. last - 1 of interval J
+            last = min(first + c, stop)
+            i = np.arange(first, last)
+            b = np.zeros((i.size, n))
+            for l in range(1, min(J, lags) + 1):
+                b += y[i - l * m] @ E[l].T
+            if Gh is not None and J <= lags:
+                b += Gh[J] @ forcing
+            # y[first + j] = E_0^j y[first] + sum_{k < j} E_0^(j - 1 - k) b[k]
+            cnt = i.size
+            y[first + 1:last + 1] = (np.einsum("jab,b->ja", P[1:cnt + 1], y[first])
+                                     + np.einsum("jkab,kb->ja", Q[:cnt, :cnt], b))
+    return y
