@@ -268,11 +268,12 @@ def test_run_notebooks_prints_only_what_concerns_the_reader(tmp_path, scratch_ro
 @pytest.mark.notebook
 def test_notebooks_run_in_parallel_report_in_order(tmp_path, scratch_root):
     names = ["10_table07_lqr_weightings.ipynb", "02_table02_lqr_v30.ipynb", "24_supplement_table1_rounding.ipynb"]
-    run = subprocess.run([sys.executable, str(ROOT / "tools" / "run_notebooks.py"), "--out", str(tmp_path),
-                          "--jobs", "3", *[str(ROOT / "notebooks" / n) for n in names]],
+    shutil.copytree(ROOT / "notebooks", tmp_path / "notebooks")  # relative paths, as make gives them
+    run = subprocess.run([sys.executable, str(ROOT / "tools" / "run_notebooks.py"), "--out", "out",
+                          "--jobs", "3", *[f"notebooks/{n}" for n in names]], cwd=tmp_path,
                          env={**os.environ, "AIRFOIL_DELAY_ROOT": str(scratch_root)}, capture_output=True, text=True)
     assert run.returncode == 0, run.stderr[-2000:]
     lines = run.stdout.strip().splitlines()
     assert [ln.split()[1].rsplit("/", 1)[-1] for ln in lines] == names and all(" ok (" in ln for ln in lines)
-    assert sorted(p.name for p in tmp_path.glob("*.ipynb")) == sorted(names)
+    assert sorted(p.name for p in (tmp_path / "out").glob("*.ipynb")) == sorted(names)
     assert not (scratch_root / "data" / "computed" / ".incomplete").exists()

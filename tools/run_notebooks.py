@@ -19,7 +19,7 @@ import argparse
 import os
 import sys
 import time
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import Future, ProcessPoolExecutor
 from pathlib import Path
 
 import nbformat
@@ -58,6 +58,20 @@ def _execute(nb, tmp):
     return "ok", None, time.perf_counter() - start
 
 
+class _Later(Future):
+    """A call made when its result is asked for (the one-by-one run, in this process)."""
+
+    def __init__(self, func, *args):
+        super().__init__()
+        self._call = (func, args)
+
+    def result(self, timeout=None):
+        if not self.done():
+            func, args = self._call
+            self.set_result(func(*args))
+        return super().result(timeout)
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     where = parser.add_mutually_exclusive_group(required=True)
@@ -75,10 +89,13 @@ def main(argv=None):
     marker.write_text("a run of tools/run_notebooks.py has not finished: the outputs are a "
                       "partial set\n", encoding="utf-8")
     total = len(args.notebooks)
-    targets = [nb if args.in_place else args.out / nb.name for nb in args.notebooks]
+    notebooks = [nb.resolve() for nb in args.notebooks]  # papermill changes the working folder
+    targets = [nb if args.in_place else args.out.resolve() / nb.name for nb in notebooks]
     temps = [t.with_name(f".{t.name}.running.ipynb") for t in targets]
-    pool = ThreadPoolExecutor(max_workers=args.jobs)
-    futures = [pool.submit(_execute, nb, tmp) for nb, tmp in zip(args.notebooks, temps)]
+    # Each notebook in its own process (papermill's cwd is per process), or here, one by one.
+    pool = ProcessPoolExecutor(max_workers=args.jobs) if args.jobs > 1 else None
+    futures = [pool.submit(_execute, nb, tmp) for nb, tmp in zip(notebooks, temps)] if pool else \
+        [_Later(_execute, nb, tmp) for nb, tmp in zip(notebooks, temps)]
     status = 0
     try:
         for i, (nb, target, tmp, fut) in enumerate(zip(args.notebooks, targets, temps, futures), 1):
@@ -102,7 +119,8 @@ def main(argv=None):
         print("interrupted: the notebooks not reported ok did not run", file=sys.stderr)
         status = 130
     finally:
-        pool.shutdown(wait=True, cancel_futures=True)
+        if pool is not None:
+            pool.shutdown(wait=True, cancel_futures=True)
         for tmp in temps:
             tmp.unlink(missing_ok=True)
     if status == 0:
