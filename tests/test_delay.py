@@ -379,9 +379,9 @@ def test_candidates_off_rounding_level_are_polished():
     A0, A1 = design_lqr(30.0).system
     c, B0, B1 = delay._normalise(A0, A1)
     z = delay._full_pencil_z(B0, B1)
-    exact = delay._crossings(B0[None], B1[None], z[None], 1e-6)
+    exact = delay._crossings(B0[None], B1[None], z[None])
     near = np.abs(np.abs(z) - 1.0) < 1e-3
-    rough = delay._crossings(B0[None], B1[None], np.where(near, z * (1 + 1e-7j), z)[None], 1e-6)
+    rough = delay._crossings(B0[None], B1[None], np.where(near, z * (1 + 1e-7j), z)[None])
     assert np.isfinite(exact[0][0])
     np.testing.assert_allclose(rough[0], exact[0], rtol=1e-12)
     np.testing.assert_allclose(rough[1], exact[1], rtol=1e-12)

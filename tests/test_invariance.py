@@ -68,8 +68,8 @@ def test_stable_for_every_delay_is_certified():
     assert s.crossing_free and math.isinf(s.tau_c)
 
 
-def test_tol_is_validated():
+def test_rtol_is_validated():
     A0, A1 = design_lqr(30.0).A, -design_lqr(30.0).B @ design_lqr(30.0).G
-    for bad in (-1, 0, math.nan, 0.5, 1j):
-        with pytest.raises(ValueError, match="tol"):
-            delay_margin_exact(A0, A1, tol=bad)
+    for bad in (-1, 0, 1e-13, math.nan, 0.5, 1j, "1e-9"):
+        with pytest.raises(ValueError, match="rtol"):
+            delay_margin_exact(A0, A1, rtol=bad)

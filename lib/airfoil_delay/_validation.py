@@ -13,8 +13,11 @@ __all__ = ["finite_scalar", "finite_array", "square_matrix", "speeds", "integer"
 def finite_scalar(name, value, *, low=None, high=None, low_open=False, high_open=False):
     """Return ``value`` as a float after checking it is finite and in range.
 
-    ``low``/``high`` are inclusive bounds unless ``low_open``/``high_open``.
+    ``low``/``high`` are inclusive bounds unless ``low_open``/``high_open``. Strings and
+    booleans are refused (``"30"`` or ``True`` are not speeds).
     """
+    if isinstance(value, (str, bytes, bool, np.bool_)) or (isinstance(value, np.ndarray) and value.ndim):
+        raise ValueError(f"{name} must be a real number, got {value!r}")
     if isinstance(value, (complex, np.complexfloating)) and value.imag != 0:
         raise ValueError(f"{name} must be a real number, got {value!r}")
     try:
@@ -34,12 +37,14 @@ def finite_array(name, value, *, dtype=float, ndim=None):
     """Return ``value`` as an ndarray after checking that every entry is finite.
 
     With a real ``dtype`` (the default), complex input is refused rather than cast
-    (numpy would drop the imaginary part with only a warning).
+    (numpy would drop the imaginary part with only a warning); so are strings and booleans.
     """
     try:
         raw = np.asarray(value)
     except (TypeError, ValueError):
         raise ValueError(f"{name} must be an array of numbers") from None
+    if raw.dtype.kind not in "iufc":
+        raise ValueError(f"{name} must be an array of numbers, got {raw.dtype.name} values")
     if np.iscomplexobj(raw) and not np.issubdtype(np.dtype(dtype), np.complexfloating):
         if np.any(np.imag(raw) != 0):
             raise ValueError(f"{name} must be real, got complex values")

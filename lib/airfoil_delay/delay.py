@@ -27,7 +27,8 @@ import numpy as np
 from scipy.linalg.lapack import dgebal, dggev
 from scipy.optimize import brentq
 
-from ._linalg import det_and_derivatives, kron_sum
+from ._linalg import kron_sum
+from .certificate import ROOT_RESIDUAL, certify_crossings, crossing_frequency_bounds, newton, polish, residuals
 from ._validation import finite_array, finite_scalar, integer
 from .system import DelayMargin, DelaySystem, check_stable_without_delay
 
@@ -73,19 +74,35 @@ def _frequency_bound(B0, B1):
 
 
 def default_omega_range(A0, A1):
-    """A frequency interval that holds every crossing: ``[1e-3 w, w]``.
+    """A frequency interval that holds every crossing, certified.
 
-    ``w = ||D^-1 A0 D|| + ||D^-1 A1 D||`` for the diagonal balancing ``D``: a crossing
-    at ``omega`` makes ``j omega`` an eigenvalue of ``A0 + z A1`` with ``|z| = 1``, so
-    ``omega <= w``; balancing makes the bound, like the crossings, independent of
-    the units of the state (and it scales with the unit of time).
+    The phase sweep of :func:`airfoil_delay.certificate.crossing_frequency_bounds` encloses
+    the frequencies of every imaginary-axis root, whatever the delay (discs of the
+    eigenvalues of ``A0 + z A1``, ``|z| = 1``, that reach the imaginary axis); the interval
+    returned is that enclosure widened by 1 %. With no crossing at all (stable for every
+    delay) it is ``[1e-3 w, w]``, ``w = ||D^-1 A0 D|| + ||D^-1 A1 D||`` for the diagonal
+    balancing ``D``, above which no crossing can lie. Both are independent of the units of
+    the state, and scale with the unit of time.
+
+    Raises
+    ------
+    ValueError
+        If ``A1`` is zero, or an eigenvalue of ``A0 + z A1`` comes within rounding of 0 (no
+        lower bound then) or its eigenvectors are numerically singular.
     """
     A0, A1 = DelaySystem(A0, A1, require_stable=False)
     if not np.any(A1):
         raise ValueError("A1 is zero: the delayed term vanishes, there is no crossing to look for")
     scale, B0, B1 = _normalise(A0, A1)
-    w = scale * _frequency_bound(B0, B1)
-    return 1e-3 * w, w
+    bounds = crossing_frequency_bounds(B0, B1)
+    if bounds is None:
+        w = scale * _frequency_bound(B0, B1)
+        return 1e-3 * w, w
+    lo, hi = bounds
+    if not lo > 0:
+        raise ValueError("an eigenvalue of A0 + z A1 (|z| = 1) comes within rounding of 0: crossings "
+                         "at frequencies down to 0 cannot be excluded; give omega_min")
+    return 0.99 * lo * scale, 1.01 * hi * scale
 
 
 def _omega_range(omega_min, omega_max, A0, A1):
@@ -243,19 +260,29 @@ class FrequencySweep:
     omega_c: float
     crossing_free: bool
     reading: str = "paper"
+    system: DelaySystem = dataclasses.field(default=None, repr=False, compare=False)
 
-    def margin(self):
-        """The smallest crossing of the interval as a :class:`DelayMargin` (method ``"sweep"``).
+    def margin(self, rtol=1e-9):
+        """The smallest crossing of the interval as a :class:`DelayMargin` (method ``"sweep"``),
+        certified to be the delay margin as :func:`delay_margin_exact`'s answers are (no
+        crossing, in or out of the interval, below ``(1 - rtol) tau_c``).
 
         Raises
         ------
         ValueError
-            If the interval holds no crossing: that is no certificate of stability
-            for every delay (:func:`delay_margin_exact` gives one).
+            If the interval holds no crossing (that is no certificate of stability for every
+            delay: :func:`delay_margin_exact` gives one), if the grid or the interval missed an
+            earlier crossing (named), or if the certificate cannot be had.
         """
         if math.isinf(self.tau_c):
             raise ValueError("the sweep found no crossing in its interval, which does not prove "
                              "stability for every delay: use delay_margin_exact")
+        rtol = finite_scalar("rtol", rtol, low=1e-12, high=1e-2)
+        tau, omega = _certified(*self.system, self.tau_c, self.omega_c, rtol)
+        if tau < self.tau_c * (1.0 - rtol):
+            raise ValueError(f"the sweep's smallest crossing ({self.tau_c:.6g} s at {self.omega_c:.6g} rad/s) "
+                             f"is not the delay margin: a crossing at {tau:.6g} s, {omega:.6g} rad/s lies "
+                             f"{'outside its interval' if not self.omega[0] <= omega <= self.omega[-1] else 'between its grid points'}")
         return DelayMargin(self.tau_c, self.omega_c, "sweep")
 
 
@@ -313,7 +340,7 @@ def frequency_sweep(A0, A1, omega_min=None, omega_max=None, n_omega=4001, readin
     else:
         raise ValueError(f"the interval [{omega_min:g}, {omega_max:g}] rad/s brackets no crossing "
                          "(|mu| stays > 1 somewhere without passing 1): widen it")
-    return FrequencySweep(omega, tau, modulus, crossings, tau_c, omega_c, free, reading)
+    return FrequencySweep(omega, tau, modulus, crossings, tau_c, omega_c, free, reading, DelaySystem(A0, A1))
 
 
 def unit_crossings(mu, omega, modulus):
@@ -347,46 +374,15 @@ def characteristic_newton(A0, A1, omega, tau, max_iter=20):
     not checked: see :func:`delay_margin_exact`, which verifies it.
     """
     A0, A1 = DelaySystem(A0, A1, require_stable=False)
-    w, t = _newton(A0[None], A1[None], np.array([finite_scalar("omega", omega)]),
+    w, t = newton(A0[None], A1[None], np.array([finite_scalar("omega", omega)]),
                    np.array([finite_scalar("tau", tau)]), integer("max_iter", max_iter, low=1, high=1000))
     return float(w[0]), float(t[0])
-
-
-def _newton(B0, B1, omega, tau, max_iter=20):
-    """Newton's method on Re F = Im F = 0 for many ``(omega, tau)`` at once, each with its
-    own ``B0[k]``, ``B1[k]``. A point stops once a step is below 1e-10 (relative): the
-    convergence being quadratic, the one just taken has left an error at rounding level,
-    so no further determinant is spent on it."""
-    n = B0.shape[-1]
-    jeye = 1j * np.eye(n)
-    w, t = np.array(omega, dtype=float), np.array(tau, dtype=float)
-    a = np.arange(w.size)  # the points still moving
-    with np.errstate(all="ignore"):  # a singular Jacobian gives a non-finite step: that point stops
-        for _ in range(max_iter):
-            b0, b1 = (B0, B1) if a.size == w.size else (B0[a], B1[a])
-            wa, ta = w[a, None, None], t[a, None, None]
-            E1 = b1 * np.exp(-1j * wa * ta)
-            F, (Fw, Ft) = det_and_derivatives(wa * jeye - b0 - E1, (jeye + 1j * ta * E1, 1j * wa * E1))
-            det = Fw.real * Ft.imag - Ft.real * Fw.imag  # the 2 x 2 real system [Re; Im] J step = -F
-            step_w = (Ft.real * F.imag - F.real * Ft.imag) / det
-            step_t = (F.real * Fw.imag - Fw.real * F.imag) / det
-            ok = np.isfinite(step_w) & np.isfinite(step_t)
-            w[a[ok]] += step_w[ok]
-            t[a[ok]] += step_t[ok]
-            moving = ok & ((np.abs(step_w) > 1e-10 * np.abs(w[a])) | (np.abs(step_t) > 1e-10 * np.abs(t[a])))
-            a = a[moving]
-            if a.size == 0:
-                break
-    return w, t
 
 
 #: Candidates of the pencil farther than this from the unit circle, or whose
 #: eigenvalue is farther from the imaginary axis (relative), are not crossings.
 _WINDOW = 1e-3
-#: A verified root: smallest singular value of j omega I - B0 - B1 exp(-j omega tau),
-#: relative to ||B0|| + ||B1|| + omega, below this (on the normalised problem).
-_ROOT_RESIDUAL = 1e-9
-#: A candidate whose residual (as _ROOT_RESIDUAL) is below one unit roundoff is at rounding
+#: A candidate whose residual (as ROOT_RESIDUAL) is below one unit roundoff is at rounding
 #: level already: Newton's method, whose own fixed point has a residual of this order, is not
 #: run on it (the airfoil's pencil roots: 0.4 eps median; Newton moved them by <= 5e-14).
 _POLISHED = np.finfo(float).eps
@@ -427,110 +423,89 @@ def _full_pencil_z(B0, B1):
     return np.divide(alphar + 1j * alphai, beta, out=z, where=beta != 0)
 
 
-def _residuals(B0, B1, omega, tau, bound):
-    """sigma_min(j omega I - B0 - B1 exp(-j omega tau)) / (bound + omega) for stacks."""
-    n = B0.shape[-1]
-    R = 1j * omega[:, None, None] * np.eye(n) - B0 - B1 * np.exp(-1j * omega * tau)[:, None, None]
-    return np.linalg.svd(R, compute_uv=False)[:, -1] / (bound + omega)
-
-
-def _crossings(B0, B1, z, tol):
+def _crossings(B0, B1, z):
     """Verified crossings of normalised cases (N, n, n) from their pencil eigenvalues z (N, K)
-    (nan or inf: none): per case the smallest verified delay and its frequency (inf, nan:
-    none), and the smallest delay of a candidate within ``tol`` of a crossing that does not
-    verify.
+    (nan or inf: none): per case the smallest verified delay and its frequency (inf, nan: none).
 
     A crossing ``(omega, tau)`` gives ``z = exp(-j omega tau)`` and its conjugate, the one with
     an eigenvalue ``j omega`` of ``B0 + z B1``, the other ``-j omega``: only the half Im z >= 0
-    is searched, with both signs.
+    is searched, with both signs. What the pencil misses is the certificate's business
+    (:mod:`airfoil_delay.certificate`).
     """
     N, n, _ = B0.shape
-    window = max(_WINDOW, tol)
-    best_t, best_w, doubt_t = np.full(N, math.inf), np.full(N, math.nan), np.full(N, math.inf)
-    case, col = np.nonzero((np.abs(np.abs(z) - 1.0) < window) & (z.imag >= -_SAME_Z))  # nan, inf: False
+    best_t, best_w = np.full(N, math.inf), np.full(N, math.nan)
+    case, col = np.nonzero((np.abs(np.abs(z) - 1.0) < _WINDOW) & (z.imag >= -_SAME_Z))  # nan, inf: False
     if case.size == 0:
-        return best_t, best_w, doubt_t
+        return best_t, best_w
     zk = z[case, col]
     lam = np.linalg.eigvals(B0[case] + zk[:, None, None] * B1[case])  # (K, n)
     big = np.maximum(1.0, np.abs(lam))
-    kc, kl = np.nonzero((np.abs(lam.imag) > 1e-12 * big) & (np.abs(lam.real) <= window * big))
+    kc, kl = np.nonzero((np.abs(lam.imag) > 1e-12 * big) & (np.abs(lam.real) <= _WINDOW * big))
     if kc.size == 0:
-        return best_t, best_w, doubt_t
+        return best_t, best_w
     which, zc, s = case[kc], zk[kc], lam[kc, kl]
     w = np.abs(s.imag)
-    t = t0 = np.mod(-np.angle(zc) * np.sign(s.imag), _TWO_PI) / w
+    t = np.mod(-np.angle(zc) * np.sign(s.imag), _TWO_PI) / w
     b0, b1 = B0[which], B1[which]
-    bound = np.sqrt((b0 ** 2).sum(axis=(1, 2))) + np.sqrt((b1 ** 2).sum(axis=(1, 2)))
-    residual = _residuals(b0, b1, w, t, bound)
-    polish = residual > _POLISHED  # Newton only where it can help: above rounding level
-    if polish.any():
-        wp, tp = _newton(b0[polish], b1[polish], w[polish], t[polish])
-        finite = np.isfinite(wp) & np.isfinite(tp) & (wp != 0)
-        wp = np.abs(np.where(finite, wp, 1.0))  # real A0, A1: a root at -j omega for the same delay
-        tp = np.mod(wp * np.where(finite, tp, 0.0), _TWO_PI) / wp  # the smallest such delay
+    verified = np.ones(w.size, dtype=bool)
+    redo = residuals(b0, b1, w, t) > _POLISHED  # Newton only where it can help: above rounding level
+    if redo.any():
         w, t = w.copy(), t.copy()
-        w[polish], t[polish] = wp, tp
-        residual[polish] = np.where(finite, _residuals(b0[polish], b1[polish], wp, tp, bound[polish]), np.inf)
-    verified = residual < _ROOT_RESIDUAL
-    if not verified.all():
-        doubtful = ~verified & (np.abs(np.abs(zc) - 1.0) < tol) & (np.abs(s.real) < tol * np.maximum(1.0, np.abs(s)))
-        np.minimum.at(doubt_t, which[doubtful], t0[doubtful])
+        w[redo], t[redo], verified[redo] = polish(b0[redo], b1[redo], w[redo], t[redo])
     wv, tv, ww = which[verified], t[verified], w[verified]
     np.minimum.at(best_t, wv, tv)  # the smallest verified delay of each case, and its frequency
     hit = tv == best_t[wv]
     best_w[wv[hit]] = ww[hit]
-    return best_t, best_w, doubt_t
+    return best_t, best_w
 
 
-def _sweep_certificate(B0, B1, n=4001):
-    """Largest spectral radius of (j omega I - B0)^-1 B1 over (0, bound], and where.
-
-    Above the bound |mu| < 1 (a crossing would lie there otherwise); a geometric grid
-    of ``n`` samples from 1e-8 bound covers the rest.
-    """
-    bound = _frequency_bound(B0, B1)
-    omega = np.geomspace(1e-8 * bound, bound, n)
-    rho = np.abs(_mu(B0, B1, omega)).max(axis=-1)
-    k = int(np.argmax(rho))
-    return float(rho[k]), float(omega[k])
+def _certified(A0, A1, tau, omega, rtol):
+    """The certificate of one validated case started from a verified crossing ``(tau, omega)``:
+    the certified ``(tau_c, omega_c)`` (smaller where the certificate found an earlier crossing)."""
+    c, B0, B1 = _normalise(A0, A1)
+    cert = certify_crossings(B0[None], B1[None], np.array([tau * c]), np.array([omega / c]), rtol)
+    if not cert.certified[0]:
+        raise ValueError("the delay margin cannot be certified: " + cert.reason[0])
+    return float(cert.tau_c[0]) / c, float(cert.omega_c[0]) * c
 
 
-def delay_margin_exact(A0, A1, tol=1e-6):
-    """Exact delay margin by the matrix-pencil method of Chen, Gu and Nett (1995).
+def delay_margin_exact(A0, A1, rtol=1e-9):
+    """Exact delay margin by the matrix-pencil method of Chen, Gu and Nett (1995), certified.
 
     An imaginary root ``s = j omega`` for delay ``tau`` makes ``j omega`` an
     eigenvalue of ``A0 + z A1`` and ``-j omega`` one of ``A0 + z^-1 A1``, with
     ``z = exp(-j omega tau)``; hence ``det(z^2 (A1 (x) I) + z (A0 (+) A0) + I (x) A1) = 0``.
-    Its unimodular eigenvalues (a 2n² generalized eigenproblem) give every
-    crossing frequency without a frequency grid.
+    Its unimodular eigenvalues give every crossing frequency without a frequency grid; the
+    pencil is reduced to size ``2 n rank(A1)`` by the determinant lemma (``A1 = U V``:
+    ``det(K0 + (U (x) I) z (V (x) I) + (I (x) U) z^-1 (I (x) V))``, ``K0 = A0 (+) A0``), or
+    taken whole (``2 n^2``) where ``K0`` is near singular.
 
-    The answer does not depend on the units: the problem is first balanced (a
-    diagonal similarity, which undoes a change of state units) and its time scaled
-    by a spectral quantity. Every answer is verified: each crossing is kept only if
-    ``j omega I - A0 - A1 exp(-j omega tau)`` is singular to rounding (smallest singular
-    value, relative), after Newton's method on Eq. (24) where the pencil's value is not
-    at rounding level already (one of each conjugate pair of z is searched, Newton and
-    the checks batched over the candidates); "stable for every delay" (``inf``) is
-    returned only when, besides the pencil, the spectral radius of
-    ``(j omega I - A0)^-1 A1`` stays below 1 over the whole frequency axis (Eq. 25,
-    up to a bound above which no crossing can lie). Otherwise a ``ValueError``.
+    The answer does not depend on the units: the problem is first balanced (a diagonal
+    similarity, which undoes a change of state units) and its time scaled by a spectral
+    quantity. Every crossing kept is a verified root (``j omega I - A0 - A1 exp(-j omega tau)``
+    singular to rounding, after Newton's method on Eq. (24) where the pencil's value is not at
+    rounding level already). The answer is then **certified complete**, independently of the
+    pencil (:func:`airfoil_delay.certificate.certify_crossings`): a sweep over the phase
+    ``phi = omega tau`` with Gershgorin discs of ``A0 + exp(-j phi) A1`` in its eigenbasis proves
+    that no crossing lies below ``(1 - rtol) tau_c``; where it meets one the pencil missed, that
+    crossing (polished and verified) becomes the answer. "Stable for every delay" (``inf``) is
+    the same proof over every delay. Where rounding does not allow the proof (eigenvectors
+    ill-conditioned in the given coordinates: the discs cannot be made smaller than about
+    ``eps kappa(X)^2 ||A||``, which grows as ``cond(T)^2`` under a similarity ``T``), a
+    ``ValueError`` says so, never another number.
 
-    Many cases at once: stacks ``(..., n, n)`` (broadcast against each other) are done
-    together, the pencil reduced to size ``2 n rank(A1)`` by the determinant lemma
-    (``A1 = U V``: ``det(K0 + (U (x) I) z (V (x) I) + (I (x) U) z^-1 (I (x) V))``, with
-    ``K0 = A0 (+) A0``), eigenvalues, Newton polishing and verification all batched;
-    a case the batch cannot settle (no verified crossing, a doubtful one before the first
-    crossing, ``K0`` near singular) is done alone, as above. The answers are those of the
-    single-case path (to 1e-13 relative on 3000 of Fig. 13's placements).
+    Many cases at once: stacks ``(..., n, n)`` (broadcast against each other) go through the
+    same code, batched (one case is a stack of one), so the single and stacked answers are
+    the same.
 
     Parameters
     ----------
     A0, A1 : (..., n, n) array_like
         Real; each ``A0 + A1`` must be Hurwitz.
-    tol : float, optional
-        In (0, 1e-2]: a candidate of the pencil within ``tol`` of the unit circle and
-        of the imaginary axis (relative, on the normalised problem) must verify as
-        a root, or the call fails.
+    rtol : float, optional
+        In [1e-12, 1e-2]: the relative precision of the certificate, no crossing below
+        ``(1 - rtol) tau_c``. The returned ``tau_c`` is itself a root, polished to rounding;
+        ``rtol`` only bounds how close below it another could hide unproven.
 
     Returns
     -------
@@ -543,9 +518,7 @@ def delay_margin_exact(A0, A1, tol=1e-6):
     Raises
     ------
     ValueError
-        On bad input, or when the answer cannot be verified (a near-crossing that
-        does not polish into a root, or a spectral radius reaching 1 with no
-        crossing found).
+        On bad input, or when the answer cannot be certified (naming the case of a stack).
 
     Examples
     --------
@@ -556,36 +529,17 @@ def delay_margin_exact(A0, A1, tol=1e-6):
     >>> m.tau_c.round(6).tolist(), m.stable_for_all_delays.tolist()
     ([1.2092, inf], [False, True])
     """
-    tol = finite_scalar("tol", tol, low=0.0, low_open=True, high=1e-2)
+    rtol = finite_scalar("rtol", rtol, low=1e-12, high=1e-2)
     if np.ndim(A0) > 2 or np.ndim(A1) > 2:
-        return _stack_margins(A0, A1, tol)
-    A0, A1 = DelaySystem(A0, A1, require_stable=False)  # stability: from _normalise's poles
-    return _single_margin(A0, A1, tol)
-
-
-def _single_margin(A0, A1, tol):
-    """delay_margin_exact of one validated case, by the full pencil."""
-    c, B0, B1 = _normalise(A0, A1, require_stable=True)
-    if not np.any(B1):
-        return DelayMargin(math.inf, math.nan, "pencil")  # no delayed term: A0 = A0 + A1 is Hurwitz for every delay
-    z = _full_pencil_z(B0, B1)
-    (tau,), (omega,), (doubt,) = _crossings(B0[None], B1[None], z[None], tol)
-    if doubt < tau:
-        raise ValueError("a near-crossing of the pencil at a delay of "
-                         f"{doubt / c:.6g} s does not polish into a root: the delay margin cannot be verified")
-    if not math.isfinite(tau):
-        rho, w = _sweep_certificate(B0, B1)
-        if rho >= 1.0 - 1e-9:
-            raise ValueError("the pencil finds no crossing but the spectral radius of "
-                             f"(j omega I - A0)^-1 A1 reaches {rho:.6g} at omega = {w * c:.6g} "
-                             "rad/s: the delay margin cannot be certified")
-        return DelayMargin(math.inf, math.nan, "pencil")
-    return DelayMargin(float(tau) / c, float(omega) * c, "pencil")
+        return _stack_margins(A0, A1, rtol)
+    A0, A1 = DelaySystem(A0, A1)
+    tau, omega = _margins_batch(A0[None], A1[None], rtol)
+    return DelayMargin(float(tau[0]), float(omega[0]), "pencil")
 
 
 # --- many cases at once -------------------------------------------------------------------------
 
-def _stack_margins(A0, A1, tol):
+def _stack_margins(A0, A1, rtol):
     """delay_margin_exact on stacks ``(..., n, n)``: validated once, batched, arrays out."""
     A0 = finite_array("A0", A0)
     A1 = finite_array("A1", A1)
@@ -601,12 +555,24 @@ def _stack_margins(A0, A1, tol):
         check_stable_without_delay(np.linalg.eigvals(A0 + A1).reshape(lead + (n,)))
     tau_c, omega_c = np.empty(A0.shape[0]), np.empty(A0.shape[0])
     for k in range(0, A0.shape[0], _BATCH):  # chunks bound the memory (a few MB each)
-        tau_c[k:k + _BATCH], omega_c[k:k + _BATCH] = _margins_batch(A0[k:k + _BATCH], A1[k:k + _BATCH], tol)
+        try:
+            tau_c[k:k + _BATCH], omega_c[k:k + _BATCH] = _margins_batch(A0[k:k + _BATCH], A1[k:k + _BATCH], rtol)
+        except _Uncertified as e:
+            where = np.unravel_index(k + e.case, lead) if lead else ()
+            raise ValueError(f"case {tuple(int(i) for i in where)}: {e}") from None
     return DelayMargin(tau_c.reshape(lead), omega_c.reshape(lead), "pencil")
 
 
 #: Cases of a stack done together (the reduced pencils of 4096 four-state cases take 17 MB).
 _BATCH = 4096
+
+
+class _Uncertified(ValueError):
+    """A case whose margin cannot be certified (``case``: its index in the batch)."""
+
+    def __init__(self, case, message):
+        super().__init__(message)
+        self.case = case
 
 
 def _inverse_and_condition(M):
@@ -665,29 +631,33 @@ def _reduced_pencil_z(B0, B1, r):
     return z
 
 
-def _margins_batch(A0, A1, tol):
-    """``(tau_c, omega_c)`` arrays for stacks (N, n, n), every case verified as one is;
-    cases the batch cannot settle (no verified crossing, a doubtful one before it, a
-    reduction that does not apply) are done one by one by the full pencil."""
+def _margins_batch(A0, A1, rtol):
+    """``(tau_c, omega_c)`` arrays for stacks (N, n, n): the pencil's verified crossings (reduced
+    pencil, or the whole one where the reduction does not apply), then the certificate."""
     N, n, _ = A0.shape
-    tau_c, omega_c = np.full(N, np.nan), np.full(N, np.nan)
-    alone = np.zeros(N, dtype=bool)
-    nonzero = np.any(A1 != 0, axis=(1, 2))
-    tau_c[~nonzero], omega_c[~nonzero] = math.inf, math.nan
-    idx = np.nonzero(nonzero)[0]
+    tau_c, omega_c = np.full(N, math.inf), np.full(N, math.nan)
+    idx = np.nonzero(np.any(A1 != 0, axis=(1, 2)))[0]  # no delayed term: A0 = A0 + A1 for every delay
     if idx.size == 0:
         return tau_c, omega_c
-    scale, B0, B1 = _normalise(A0[idx], A1[idx])
+    scale, B0, B1 = _normalise(A0[idx], A1[idx])  # the callers checked A0 + A1 Hurwitz
+    tau, omega = np.full(idx.size, math.inf), np.full(idx.size, math.nan)
     s = np.linalg.svd(B1, compute_uv=False)
     rank = np.sum(s > s[:, :1] * n * np.finfo(float).eps, axis=1)
     for r in np.unique(rank):
         sel = np.nonzero(rank == r)[0]
         z = _reduced_pencil_z(B0[sel], B1[sel], int(r))
-        tau, omega, doubt = _crossings(B0[sel], B1[sel], z, tol)
-        settled = ~np.isnan(z).all(axis=1) & np.isfinite(tau) & ~(doubt < tau)
-        tau_c[idx[sel[settled]]] = tau[settled] / scale[sel[settled]]
-        omega_c[idx[sel[settled]]] = omega[settled] * scale[sel[settled]]
-        alone[idx[sel[~settled]]] = True
-    for k in np.nonzero(alone)[0]:  # the certificate (or the error) is per case
-        tau_c[k], omega_c[k] = _single_margin(A0[k], A1[k], tol)
+        whole = np.isnan(z).all(axis=1)
+        if whole.any():  # the reduction does not apply: the whole pencil, case by case
+            z = np.concatenate([z, np.full((sel.size, max(0, 2 * n * n - z.shape[1])), np.nan + 0j)], axis=1)
+            for j in np.nonzero(whole)[0]:
+                zj = _full_pencil_z(B0[sel[j]], B1[sel[j]])
+                z[j] = np.nan
+                z[j, :zj.size] = zj
+        tau[sel], omega[sel] = _crossings(B0[sel], B1[sel], z)
+    cert = certify_crossings(B0, B1, tau, omega, rtol)
+    if not cert.certified.all():
+        j = int(np.argmin(cert.certified))
+        raise _Uncertified(int(idx[j]), "the delay margin cannot be certified: " + cert.reason[j])
+    tau_c[idx] = cert.tau_c / scale
+    omega_c[idx] = cert.omega_c * scale
     return tau_c, omega_c

@@ -1,0 +1,605 @@
+"""Imaginary-axis roots of Eq. (24): polishing, verification and a completeness certificate.
+
+A delay margin is only as good as the proof that no crossing was missed below it. For
+``y' = A0 y + A1 y(t - tau)`` with real matrices, a root ``s = j omega`` (``omega > 0``; the
+conjugate root comes with it) exists for the delay ``tau`` exactly when ``j omega`` is an
+eigenvalue of
+
+    B(z) = A0 + z A1,    z = exp(-j phi),    phi = omega tau  (mod 2 pi).
+
+So the loop has no imaginary root for any delay in ``[0, tau*)`` exactly when, for every
+phase ``phi`` in ``[0, 2 pi)``, no eigenvalue of ``B(exp(-j phi))`` lies on the ray
+``S(phi) = {j omega : omega > phi / tau*}`` (for ``tau* = inf``, the whole positive imaginary
+axis). :func:`certify_crossings` proves this by a sweep over the phase, independent of the
+pencil that found the crossings:
+
+* at a sample ``z``, with the computed eigenvectors ``X`` (and ``X^-1``), every eigenvalue of
+  ``B(z')`` lies in a Gershgorin disc of ``X^-1 B(z') X = Lambda + R + (z' - z) F``,
+  ``F = X^-1 A1 X``: disc k has centre ``lambda_k`` and radius
+  ``sum_j |R_kj| + |z' - z| sum_j |F_kj|``. ``R`` (the computed decomposition's residual) and
+  the rounding of every product are bounded from computed quantities, including the error of
+  the computed inverse of ``X``. One decomposition thus clears an interval of phases
+  as long as no disc reaches the ray; the sweep steps from sample to sample (Bauer and Fike's
+  argument, Gershgorin's form: Golub and Van Loan, *Matrix Computations*, 4th ed., Sec. 7.2).
+* near a verified root the eigenvalue sits on the ray's end, so discs cannot clear it: there
+  the disc of the crossing eigenvalue is narrowed by a diagonal similarity (its radius grows
+  only as ``eps |z' - z|``, the others' as ``|z' - z| / eps``) and its centre follows the
+  eigenvalue's first-order motion ``dlambda/dz = F_kk``; a whole window of phases around the
+  root is cleared at once when the eigenvalue crosses the imaginary axis transversally.
+* where the discs shrink onto an eigenvalue near the ray, Newton's method on Eq. (24) is started
+  from it: a verified root with a smaller delay lowers ``tau*`` (every interval already cleared
+  stays cleared, since the ray only shrinks) and the sweep goes on.
+
+What is certified is "no imaginary root for ``0 <= tau < (1 - rtol) tau_c``", together with a
+verified root at ``tau_c``; where rounding (the conditioning of the eigenvectors in the given
+coordinates) does not allow it, the sweep stops and says so.
+"""
+import dataclasses
+import math
+
+import numpy as np
+
+from ._linalg import det_and_derivatives
+
+__all__ = ["CrossingCertificate", "certify_crossings", "crossing_frequency_bounds", "ROOT_RESIDUAL"]
+
+_TWO_PI = 2.0 * math.pi
+_U = np.finfo(float).eps / 2  # unit roundoff
+
+#: A verified root: smallest singular value of j omega I - B0 - B1 exp(-j omega tau),
+#: relative to ||B0|| + ||B1|| + omega, below this (on the normalised problem).
+ROOT_RESIDUAL = 1e-9
+#: Phase segments swept side by side per case (fixed, so that a case gets the same samples alone
+#: or in a stack: two halve the rounds of a single case for 10 % more samples in a stack).
+_SEGMENTS = 4
+#: A sweep step below this (radians) is a sign of an eigenvalue close to the ray: Newton is tried.
+_STALL = 1e-4
+#: Samples of one case beyond which the sweep gives up (work that would not end).
+_MAX_SAMPLES = 4000
+#: Samples decomposed per batch (bounded memory: about 1 KB each for four states).
+_CHUNK = 8192
+
+
+def newton(B0, B1, omega, tau, max_iter=20):
+    """Newton's method on Re F = Im F = 0, ``F(omega, tau) = det(j omega I - B0 - B1 exp(-j omega tau))``,
+    for many ``(omega, tau)`` at once, each with its own ``B0[k]``, ``B1[k]``. A point stops once a
+    step is below 1e-10 (relative): the convergence being quadratic, the one just taken has left an
+    error at rounding level. Points with a singular Jacobian stop where they are."""
+    n = B0.shape[-1]
+    jeye = 1j * np.eye(n)
+    w, t = np.array(omega, dtype=float), np.array(tau, dtype=float)
+    a = np.arange(w.size)  # the points still moving
+    with np.errstate(all="ignore"):  # a singular Jacobian gives a non-finite step: that point stops
+        for _ in range(max_iter):
+            b0, b1 = (B0, B1) if a.size == w.size else (B0[a], B1[a])
+            wa, ta = w[a, None, None], t[a, None, None]
+            E1 = b1 * np.exp(-1j * wa * ta)
+            F, (Fw, Ft) = det_and_derivatives(wa * jeye - b0 - E1, (jeye + 1j * ta * E1, 1j * wa * E1))
+            det = Fw.real * Ft.imag - Ft.real * Fw.imag  # the 2 x 2 real system [Re; Im] J step = -F
+            step_w = (Ft.real * F.imag - F.real * Ft.imag) / det
+            step_t = (F.real * Fw.imag - Fw.real * F.imag) / det
+            ok = np.isfinite(step_w) & np.isfinite(step_t)
+            w[a[ok]] += step_w[ok]
+            t[a[ok]] += step_t[ok]
+            moving = ok & ((np.abs(step_w) > 1e-10 * np.abs(w[a])) | (np.abs(step_t) > 1e-10 * np.abs(t[a])))
+            a = a[moving]
+            if a.size == 0:
+                break
+    return w, t
+
+
+def residuals(B0, B1, omega, tau):
+    """sigma_min(j omega I - B0 - B1 exp(-j omega tau)) / (||B0|| + ||B1|| + omega) for stacks."""
+    n = B0.shape[-1]
+    bound = np.sqrt((B0 * B0).sum(axis=(-2, -1))) + np.sqrt((B1 * B1).sum(axis=(-2, -1)))
+    R = 1j * omega[:, None, None] * np.eye(n) - B0 - B1 * np.exp(-1j * omega * tau)[:, None, None]
+    return np.linalg.svd(R, compute_uv=False)[:, -1] / (bound + omega)
+
+
+def smallest_delay(omega, tau):
+    """``(|omega|, the smallest delay >= 0 with the same exp(-j omega tau))``; (nan, inf) where
+    not finite or omega = 0 (real matrices: a root at -j omega comes with one at +j omega)."""
+    finite = np.isfinite(omega) & np.isfinite(tau) & (omega != 0)
+    w = np.abs(np.where(finite, omega, 1.0))
+    t = np.mod(w * np.where(finite, tau, 0.0), _TWO_PI) / w
+    return np.where(finite, w, np.nan), np.where(finite, t, np.inf)
+
+
+def polish(B0, B1, omega, tau):
+    """Newton from ``(omega, tau)``; the polished ``(omega > 0, smallest tau)`` and whether each
+    is a verified root (residual below :data:`ROOT_RESIDUAL`)."""
+    w, t = smallest_delay(*newton(B0, B1, omega, tau))
+    ok = np.isfinite(w)
+    res = np.full(w.shape, np.inf)
+    if ok.any():
+        res[ok] = residuals(B0[ok], B1[ok], w[ok], t[ok])
+    return w, t, res < ROOT_RESIDUAL
+
+
+@dataclasses.dataclass(frozen=True)
+class _Samples:
+    """Eigen-data of ``B(z) = B0 + z B1`` at M samples, with the bounds of the discs.
+
+    lam (M, n); F (M, n, n) complex ``X^-1 B1 X`` as computed; Fu (M, n, n) an elementwise bound
+    on its error; R (M, n, n) a bound on ``|X^-1 B X - Lambda|`` elementwise; zR, zF (M,) a
+    further bound, in the infinity norm, from the inexact inverse of X; kappa (M,) the condition
+    number of X; ok (M,) whether the bounds are usable (X invertible to well below 1/2)."""
+
+    lam: np.ndarray
+    F: np.ndarray
+    Fu: np.ndarray
+    R: np.ndarray
+    zR: np.ndarray
+    zF: np.ndarray
+    kappa: np.ndarray
+    ok: np.ndarray
+
+    def merge(self, where, other):
+        """These samples with those at indices ``where`` replaced by ``other``'s."""
+        out = {}
+        for f in dataclasses.fields(self):
+            a = getattr(self, f.name).copy()
+            a[where] = getattr(other, f.name)
+            out[f.name] = a
+        return _Samples(**out)
+
+    def radii(self):
+        """Per disc: the radius at z' = z, and its growth per unit |z' - z| (no scaling)."""
+        e = self.R.sum(axis=-1) + self.zR[:, None]
+        a = (np.abs(self.F) + self.Fu).sum(axis=-1) + self.zF[:, None]
+        return e, a
+
+
+def _decompose(B0, B1, phi, extended=False):
+    """:class:`_Samples` of ``B0[m] + exp(-j phi[m]) B1[m]`` (M, n, n), in chunks."""
+    parts = [_decompose_chunk(B0[k:k + _CHUNK], B1[k:k + _CHUNK], phi[k:k + _CHUNK], extended)
+             for k in range(0, phi.size, _CHUNK)]
+    if len(parts) == 1:
+        return parts[0]
+    return _Samples(*(np.concatenate([getattr(p, f.name) for p in parts])
+                      for f in dataclasses.fields(_Samples)))
+
+
+def _inverse(X):
+    """inv(X) for stacks; nan where singular."""
+    try:
+        return np.linalg.inv(X)
+    except np.linalg.LinAlgError:
+        Xi = np.full_like(X, np.nan)
+        for m in range(X.shape[0]):
+            try:
+                Xi[m] = np.linalg.inv(X[m])
+            except np.linalg.LinAlgError:
+                pass
+        return Xi
+
+
+def _decompose_chunk(B0, B1, phi, extended):
+    """The eigendecomposition in double precision; the residuals and products that bound the
+    discs in double or, where the coordinates are ill-conditioned (rounding of |X^-1| |B| |X|
+    dominates), in extended precision (numpy's long double: 64-bit mantissa on x86; where it is
+    double itself, the bounds are only stricter)."""
+    M, n, _ = B0.shape
+    with np.errstate(all="ignore"):
+        lam, X = np.linalg.eig(B0 + np.exp(-1j * phi)[:, None, None] * B1)
+        Xi = _inverse(X)
+        aX, aXi = np.abs(X), np.abs(Xi)
+        kappa = aX.sum(axis=-1).max(axis=-1) * aXi.sum(axis=-1).max(axis=-1)
+        # |X^-1| [(|B0| + |B1|) |X|, |B1| |X|, |X|]: rounding of the products below, in one product
+        aB1 = np.abs(B1)
+        S = np.concatenate([(np.abs(B0) + aB1) @ aX, aB1 @ aX, aX], axis=-1)
+        bounds = aXi @ S
+        if extended:
+            real, cplx = np.longdouble, np.clongdouble
+            X, Xi, B0, B1 = X.astype(cplx), Xi.astype(cplx), B0.astype(real), B1.astype(real)
+            z = np.exp(-1j * phi.astype(real))
+        else:
+            z = np.exp(-1j * phi)
+        u = float(np.finfo(z.real.dtype).eps) / 2
+        gamma = 8.0 * (n + 2) * u  # rounding of a product of three n x n complex matrices, generously
+        # X^-1 [B0 X, B1 X, X] in one product
+        G = Xi @ np.concatenate([B0 @ X, B1 @ X, X], axis=-1)
+        G1 = G[..., n:2 * n]
+        P = np.abs(G[..., :n] + z[:, None, None] * G1 - lam[..., :, None] * np.eye(n)).astype(float)
+        F = G1.astype(complex)
+        aF = np.abs(F)
+        W = np.abs(G[..., 2 * n:] - np.eye(n)).astype(float) + gamma * bounds[..., 2 * n:]
+        w = W.sum(axis=-1).max(axis=-1)  # ||X^-1 X - I||: the exact inverse of X is (I + W)^-1 Xi
+        shrink = w / (1.0 - w)
+        Fu = gamma * bounds[..., n:2 * n] + 4 * u * aF
+        R = P * (1 + 4 * _U) + gamma * bounds[..., :n] + 4 * u * aF  # and z's own rounding
+        zR = shrink * (P.sum(axis=-1) + np.abs(lam)).max(axis=-1)
+        zF = shrink * aF.sum(axis=-1).max(axis=-1)
+        ok = (w < 0.25) & np.isfinite(zR) & np.isfinite(zF) & np.isfinite(R).all(axis=(-2, -1)) \
+            & np.isfinite(aF).all(axis=(-2, -1))
+    return _Samples(lam, F, Fu, R, zR, zF, kappa, ok)
+
+
+def _ray_distance(lam, w0):
+    """Distance of each lam (M, n) from the ray {j omega : omega >= w0} (w0 (M,) >= 0)."""
+    w0 = w0[:, None]
+    return np.where(lam.imag >= w0, np.abs(lam.real), np.abs(lam - 1j * w0))
+
+
+def _forward_steps(s, phi, tstar):
+    """For samples at phases phi (M,): the phase step (radians) each clears forward, the disc
+    that limits it, that disc's margin ``distance - radius`` at the sample (<= 0: no step) and
+    its distance from the ray.
+
+    Disc k (radius ``e + a |z' - z|``, ``|z' - z| <= h`` after a step h) must stay off the ray
+    ``S(phi + h)``, whose end ``(phi + h) / tau*`` rises with h: its distance is at least
+    ``max(d, (phi + h) / tau* - Im lambda_k)``, so where the end rises faster than the disc
+    grows (``a tau* < 1``) the disc may never reach it.
+    """
+    w0 = np.where(np.isfinite(tstar), phi / tstar, 0.0)
+    d = _ray_distance(s.lam, w0)
+    e, a = s.radii()
+    margin = d - e
+    rise = np.where(np.isfinite(tstar), 1.0 / tstar, 0.0)[:, None]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = np.where(a > 0, margin / a, np.where(margin > 0, np.inf, -np.inf))
+        # past the kink h* (where the end's distance overtakes d) the bound only grows if a < rise
+        kink = (d - (w0[:, None] - s.lam.imag)) / rise
+        never = (a < rise) & (margin > 0) & (margin - a * kink > 0)
+    t = np.where(never, np.inf, t)
+    k = np.argmin(t, axis=-1)
+    pick = lambda x: np.take_along_axis(x, k[:, None], axis=-1)[:, 0]  # noqa: E731
+    t = pick(t)
+    h = np.where(t >= 2.0, np.inf, 2.0 * np.arcsin(np.clip(t, 0.0, 2.0) / 2.0))  # |z' - z| = 2 sin(h / 2)
+    h = np.where(s.ok & (t > 0), h, 0.0)
+    return h, k, pick(margin), pick(d), pick(e)
+
+
+def _sample_steps(B0, B1, phi, tstar, s=None):
+    """Decompose at the phases phi (M,) (unless given ``s``) and take the forward steps; samples
+    whose step rounding limits (or whose bounds are unusable in double) are redone in extended
+    precision."""
+    s = _decompose(B0, B1, phi) if s is None else s
+    h, k, margin, d, e = _forward_steps(s, phi, tstar)
+    redo = np.nonzero(~s.ok | (margin < 0.9 * d))[0]
+    if redo.size:
+        s2 = _decompose(B0[redo], B1[redo], phi[redo], extended=True)
+        h2, k2, _, _, e2 = _forward_steps(s2, phi[redo], tstar[redo])
+        better = h2 >= h[redo]
+        redo, s2 = redo[better], _select(s2, better)
+        s = s.merge(redo, s2)
+        h[redo], k[redo], e[redo] = h2[better], k2[better], e2[better]
+    return s, h, k, e
+
+
+def _select(s, which):
+    return _Samples(*(getattr(s, f.name)[which] for f in dataclasses.fields(_Samples)))
+
+
+#: Narrowing factors of the crossing's disc and half-widths tried for the windows.
+_EPS = 0.5 ** np.arange(8)
+_WIDTHS = (math.pi / 2) * 0.5 ** np.arange(12)
+
+
+def _windows(s, k, phi_r, tstar):
+    """Around candidate roots: the phase windows ``[phi_r - lo, phi_r + hi]`` cleared (0, 0 where
+    none can be), whether a crossing provably exists there, and an upper bound on its delay.
+
+    Sample m is at the root's phase ``phi_r[m]`` (the root ``j omega_r``, eigenvalue ``k[m]`` of
+    ``B``); ``tstar[m]`` is finite. For ``delta`` in the window every eigenvalue of
+    ``B(z_r e^{-j delta})`` is shown off the ray ``S(phi_r + delta)``: disc k, narrowed by the
+    similarity ``diag(1, .., 1/eps, .., 1)``, has centre ``lambda_k + F_kk z_r (e^{-j delta} - 1)``
+    and radius ``r0 + r1 |delta|``; where it can meet the imaginary axis (``|delta| <= d_lo``) its
+    top stays below the ray's end. The other discs, widened by 1/eps, must stay off the ray: on
+    the right of the root its end only rises, on the left it falls with the window's width, so
+    each side and each ``eps`` is tried apart (vectorised over the candidates).
+
+    Existence: where disc k is off the axis at ``delta = +-delta_1`` (``d_lo < delta_1 < d_hi``)
+    it lies on opposite sides of it (the sign of ``Re v delta``), and where it is also disjoint from
+    the other discs it holds exactly one eigenvalue, continuous in delta: that eigenvalue crosses
+    the imaginary axis for some ``|delta| < delta_1``, at a frequency at least ``omega_lo`` (the
+    disc's lowest point on the way), so a crossing exists with a delay at most
+    ``(phi_r + delta_1) / omega_lo``.
+    """
+    M, n = s.lam.shape
+    rows = np.arange(M)
+    lam_k = s.lam[rows, k]
+    Fkk = s.F[rows, k, k]
+    v = -1j * np.exp(-1j * phi_r) * Fkk  # d lambda_k / d phi
+    A2 = (np.abs(Fkk) / 2.0)[:, None]  # |F_kk z (e^{-j delta} - 1 + j delta)| <= A2 delta^2
+    off = np.ones((M, n), dtype=bool)
+    off[rows, k] = False
+    Fabs = np.abs(s.F) + s.Fu
+    Rk_off = np.where(off, s.R[rows, k, :], 0.0).sum(axis=-1)
+    Fk_off = np.where(off, Fabs[rows, k, :], 0.0).sum(axis=-1)
+    eps = _EPS[None, :]  # (1, E)
+    # the crossing's disc, per eps (M, E)
+    r0 = (s.R[rows, k, k] + s.zR)[:, None] + eps * Rk_off[:, None]
+    r1 = (s.Fu[rows, k, k] + s.zF)[:, None] + eps * Fk_off[:, None]
+    Bq = np.abs(v.real)[:, None] - r1
+    C0 = np.abs(lam_k.real)[:, None] + r0
+    disc = Bq * Bq - 4.0 * A2 * C0
+    with np.errstate(all="ignore"):
+        root = np.sqrt(np.where(disc > 0, disc, 0.0))
+        d_lo = 2.0 * C0 / (Bq + root)
+        d_hi = np.where(A2 > 0, (Bq + root) / (2.0 * A2), np.inf)
+        top = lam_k.imag[:, None] + np.abs(v.imag)[:, None] * d_lo + A2 * d_lo ** 2 + r0 + r1 * d_lo
+        own = s.ok[:, None] & (Bq > 0) & (disc > 0) & (top < (phi_r[:, None] - d_lo) / tstar[:, None])
+    # the other discs, per eps and per ray end (M, E, n): rows j != k, their sums without column k
+    R_rest = np.where(off[:, None, :], s.R, 0.0).sum(axis=-1)
+    F_rest = np.where(off[:, None, :], Fabs, 0.0).sum(axis=-1)
+    e_other = R_rest[:, None, :] + (s.R[rows, :, k] + s.zR[:, None])[:, None, :] / eps[..., None]
+    a_other = F_rest[:, None, :] + (Fabs[rows, :, k] + s.zF[:, None])[:, None, :] / eps[..., None]
+
+    def reach(w0):
+        """How far (|z' - z|) the other discs stay off the ray from w0 (M, W): (M, E, W)."""
+        d = _ray_distance(np.repeat(s.lam, w0.shape[1], axis=0), w0.reshape(-1)).reshape(M, w0.shape[1], n)
+        with np.errstate(all="ignore"):
+            t = (d[:, None, :, :] - e_other[:, :, None, :]) / a_other[:, :, None, :]
+        return np.where(off[:, None, None, :], t, np.inf).min(axis=-1)
+
+    widths = _WIDTHS[None, None, :]
+    right = reach((phi_r / tstar)[:, None])[..., 0]  # (M, E)
+    hi = np.minimum(np.minimum(d_hi, right), widths[..., 0])
+    hi = np.where(own & (hi > d_lo), hi, 0.0).max(axis=1)
+    left = reach(np.maximum(phi_r[:, None] - _WIDTHS[None, :], 0.0) / tstar[:, None])  # (M, E, W)
+    lo = np.minimum(np.minimum(d_hi[..., None], left), widths)
+    lo = np.where(own[..., None] & (lo > d_lo[..., None]), lo, 0.0).max(axis=(1, 2))
+    both = np.isfinite(tstar) & (lo > 0) & (hi > 0)
+    # existence, per eps: the narrowed disc isolated and off the axis at +-delta_1
+    with np.errstate(all="ignore"):
+        d1 = np.minimum(1.01 * d_lo + 1e-300, 0.5 * (d_lo + d_hi))
+        reach_k = r0 + r1 * d1 + np.abs(Fkk)[:, None] * d1  # (M, E): where disc k can go
+        gap = np.abs(lam_k[:, None] - s.lam)[:, None, :]  # (M, 1, n)
+        apart = np.where(off[:, None, :], gap - reach_k[..., None] - e_other - a_other * d1[..., None] > 0,
+                         True).all(axis=-1)
+        w_lo = lam_k.imag[:, None] - np.abs(v.imag)[:, None] * d1 - A2 * d1 ** 2 - r0 - r1 * d1
+        exists = s.ok[:, None] & (Bq > 0) & (disc > 0) & (d1 < d_hi) & apart & (w_lo > 0)
+        tau_hi = np.where(exists, (phi_r[:, None] + d1) / w_lo, np.inf).min(axis=1)
+    return (np.where(both, lo * (1 - 1e-12), 0.0), np.where(both, hi * (1 - 1e-12), 0.0),
+            exists.any(axis=1), tau_hi)
+
+
+@dataclasses.dataclass(frozen=True)
+class CrossingCertificate:
+    """Result of :func:`certify_crossings` (arrays of the stack's leading shape).
+
+    Attributes
+    ----------
+    tau_c, omega_c : ndarray
+        The smallest verified crossing delay (s) and its frequency (rad/s); ``inf``, ``nan``
+        where no delay has an imaginary root.
+    certified : ndarray of bool
+        No imaginary root for ``0 <= tau < (1 - rtol) tau_c`` (every delay when ``tau_c`` is inf).
+    samples : ndarray of int
+        Eigendecompositions the sweep used per case.
+    kappa : ndarray
+        The largest condition number of the eigenvectors met by the sweep (what rounding
+        depends on in the given coordinates).
+    reason : tuple of str
+        Per case (flattened), why the certificate failed ("" where it holds).
+    rtol : float
+    """
+
+    tau_c: np.ndarray
+    omega_c: np.ndarray
+    certified: np.ndarray
+    samples: np.ndarray
+    kappa: np.ndarray
+    reason: tuple
+    rtol: float
+
+
+def certify_crossings(B0, B1, tau, omega, rtol):
+    """The phase sweep of the module docstring on normalised stacks ``B0, B1`` (N, n, n).
+
+    ``tau``, ``omega`` (N,): the smallest verified crossing known (inf, nan: none). Returns a
+    :class:`CrossingCertificate` whose ``tau_c`` may be smaller (a crossing the sweep found).
+    """
+    N, n, _ = B0.shape
+    cand_tau, cand_omega = np.array(tau, dtype=float), np.array(omega, dtype=float)
+    tau, omega = np.full(N, math.inf), np.full(N, math.nan)  # what is shown so far
+    tstar = np.full(N, math.inf)
+    tau_hi = np.full(N, math.inf)  # the delay below which a crossing is shown to exist
+    samples = np.zeros(N, dtype=int)
+    kappa = np.ones(N)
+    reason = [""] * N
+    failed = np.zeros(N, dtype=bool)
+    store = [np.zeros((N, 1, 2))]  # cleared windows (lo, hi) per case, padded with empty ones (0, 0)
+    n_win = np.zeros(N, dtype=int)
+
+    def admit(case, w_r, t_r, s=None):
+        """Candidate roots (case, omega, tau), each a case's at most once per call (``s``: their
+        samples, when decomposed already): those shown to exist within rtol lower their case's
+        tau_c where smaller; the windows cleared around every candidate are kept."""
+        if case.size == 0:
+            return
+        phi_r = np.mod(w_r * t_r, _TWO_PI)
+        s = _decompose(B0[case], B1[case], phi_r) if s is None else s
+        np.add.at(samples, case, 1)
+        np.maximum.at(kappa, case, np.where(np.isfinite(s.kappa), s.kappa, np.inf))
+        k = np.argmin(np.abs(s.lam - 1j * w_r[:, None]), axis=-1)
+        lower = t_r < tau[case]
+        ts = np.where(lower, np.minimum(tstar[case], t_r * (1.0 - rtol)), tstar[case])
+        lo, hi, good, t_hi = _windows(s, k, phi_r, ts)
+        redo = np.nonzero(~good | (hi == 0) | (t_hi > t_r * (1.0 + rtol)))[0]  # rounding may be what
+        if redo.size:  # stops it: again in extended precision
+            s2 = _decompose(B0[case[redo]], B1[case[redo]], phi_r[redo], extended=True)
+            lo2, hi2, ex2, th2 = _windows(s2, k[redo], phi_r[redo], ts[redo])
+            better = hi2 >= hi[redo]
+            lo[redo] = np.where(better, lo2, lo[redo])
+            hi[redo] = np.where(better, hi2, hi[redo])
+            good[redo] |= ex2
+            t_hi[redo] = np.minimum(t_hi[redo], th2)
+        # a candidate not shown to exist lowers nothing, and its window is cleared for tau* unlowered
+        bad = ~good & lower
+        if bad.any():
+            lo[bad], hi[bad] = _windows(_select(s, bad), k[bad], phi_r[bad], tstar[case[bad]])[:2]
+        win = lower & good
+        tau[case[win]], omega[case[win]], tau_hi[case[win]] = t_r[win], w_r[win], t_hi[win]
+        tstar[case[win]] = ts[win]
+        keep = hi > 0
+        case, lo, hi = case[keep], phi_r[keep] - lo[keep], phi_r[keep] + hi[keep]
+        while case.size:  # one window per case at a time (a case may get several at once)
+            first = np.unique(case, return_index=True)[1]
+            c = case[first]
+            if n_win[c].max() == store[0].shape[1]:  # grow the capacity
+                store[0] = np.concatenate([store[0], np.zeros_like(store[0])], axis=1)
+            store[0][c, n_win[c]] = np.stack([lo[first], hi[first]], axis=-1)
+            n_win[c] += 1
+            rest = np.ones(case.size, dtype=bool)
+            rest[first] = False
+            case, lo, hi = case[rest], lo[rest], hi[rest]
+
+    # frontiers: _SEGMENTS per case, each sweeping its segment forward
+    K = _SEGMENTS
+    f_case = np.repeat(np.arange(N), K)
+    f_phi = np.tile(np.arange(K) * (_TWO_PI / K), N)
+    f_end = f_phi + _TWO_PI / K
+    f_tries = np.zeros(f_case.size, dtype=int)  # Newton attempts at the current obstacle
+    f_next_try = np.full(f_case.size, _STALL)  # the step below which the next attempt is made
+    # the first round: the known roots' windows and the frontiers' first samples, decomposed at once
+    known = np.nonzero(np.isfinite(cand_tau))[0]
+    first = _decompose(np.concatenate([B0[known], B0[f_case]]), np.concatenate([B1[known], B1[f_case]]),
+                       np.concatenate([np.mod(cand_omega[known] * cand_tau[known], _TWO_PI), f_phi]))
+    admit(known, cand_omega[known], cand_tau[known], _select(first, slice(0, known.size)))
+    first = _select(first, slice(known.size, None))
+    while True:
+        if first is None:
+            f_phi = _skip_windows(f_case, f_phi, store[0])
+        active = np.nonzero((f_phi < f_end) & ~failed[f_case])[0]
+        if active.size == 0:
+            break
+        c = f_case[active]
+        over = samples[c] > _MAX_SAMPLES
+        if over.any():
+            for case in np.unique(c[over]):
+                failed[case] = True
+                reason[case] = (f"the phase sweep needed more than {_MAX_SAMPLES} eigendecompositions "
+                                "(eigenvalues of A0 + z A1 graze the imaginary axis)")
+            continue
+        s, h, k, e = _sample_steps(B0[c], B1[c], f_phi[active], tstar[c], first)
+        first = None
+        np.add.at(samples, c, 1)
+        np.maximum.at(kappa, c, np.where(np.isfinite(s.kappa), s.kappa, np.inf))
+        f_phi[active] = f_phi[active] + h
+        # an obstacle: try Newton from the eigenvalue that limits the step
+        stuck = (h < f_next_try[active]) & (f_tries[active] < 3)
+        dead = (h <= 0) & ~stuck
+        if stuck.any():
+            idx = active[stuck]
+            lam = s.lam[np.nonzero(stuck)[0], k[stuck]]
+            seed_w = np.abs(lam.imag)
+            seed_t = np.where(seed_w > 0, f_phi[idx] / np.where(seed_w > 0, seed_w, 1.0), np.inf)
+            usable = np.isfinite(seed_t) & s.ok[stuck]
+            f_tries[idx] += 1
+            f_next_try[idx] = np.minimum(f_next_try[idx], np.maximum(h[stuck], 1e-300)) * 1e-3
+            cc = f_case[idx[usable]]
+            if cc.size:
+                w_r, t_r, good = polish(B0[cc], B1[cc], seed_w[usable], seed_t[usable])
+                cc, w_r, t_r = cc[good], w_r[good], t_r[good]
+                while cc.size:  # a case's candidates one at a time: each may lower its tau*
+                    one = np.unique(cc, return_index=True)[1]
+                    admit(cc[one], w_r[one], t_r[one])
+                    rest = np.ones(cc.size, dtype=bool)
+                    rest[one] = False
+                    cc, w_r, t_r = cc[rest], w_r[rest], t_r[rest]
+        f_phi = _chain(f_phi, f_end)
+        moving = h > 10 * _STALL
+        f_tries[active[moving]] = 0
+        f_next_try[active[moving]] = _STALL
+        for j in np.nonzero(dead)[0]:
+            case = f_case[active[j]]
+            if not failed[case]:
+                failed[case] = True
+                reason[case] = _why(s, j, k[j], e[j], f_phi[active[j]], tau[case], omega[case], rtol)
+    loose = ~failed & np.isfinite(tau) & (tau_hi > tau * (1.0 + rtol))
+    for case in np.nonzero(loose)[0]:
+        failed[case] = True
+        need = 10.0 ** math.ceil(math.log10(10.0 * (tau_hi[case] / tau[case] - 1.0)))
+        reason[case] = (f"the crossing at tau_c is shown to exist only at a delay below {tau_hi[case] / tau[case]:.6g} "
+                        f"tau_c (rounding), not within rtol = {rtol:.0e}"
+                        + (f"; certifying to rtol = {need:.0e} may succeed" if need <= 1e-2 else
+                           "; no rtol up to 1e-2 would do: use better-conditioned state coordinates"))
+    return CrossingCertificate(tau, omega, ~failed, samples, kappa, tuple(reason), float(rtol))
+
+
+def _why(s, j, k, e, phi, tau, omega, rtol):
+    """The message of a sweep that cannot go on at sample j (its disc k, of rounding radius e)."""
+    lam = s.lam[j, k]
+    where = f"phase {phi:.6g} rad, eigenvector condition {s.kappa[j]:.3g}"
+    if not s.ok[j]:
+        return f"the eigenvectors of A0 + z A1 are numerically singular ({where}): the margin cannot be certified"
+    need = 10.0 ** math.ceil(math.log10(max(10.0 * e / max(abs(lam), np.finfo(float).tiny), 1e-300)))
+    hint = (f"; certifying to rtol = {need:.0e} may succeed" if rtol < need <= 1e-2 else
+            "; no rtol up to 1e-2 would do: use better-conditioned state coordinates")
+    if math.isfinite(tau) and abs(lam - 1j * omega) <= 1e-6 * abs(lam) + 10 * e:
+        return (f"rounding (discs of radius {e:.2g} about the eigenvalue {lam:.6g} of A0 + z A1, {where}) "
+                f"cannot separate the crossing at tau_c from delays down to (1 - rtol) tau_c, "
+                f"rtol = {rtol:.0e}{hint}")
+    return (f"an eigenvalue {lam:.6g} of A0 + z A1 lies within rounding ({e:.2g}) of the imaginary axis, "
+            f"where no crossing could be shown to exist ({where}){hint}")
+
+
+def _skip_windows(f_case, f_phi, win):
+    """Move each frontier past the cleared windows (lo, hi) of its case (win (N, W, 2)) that hold it."""
+    lo, hi = win[f_case, :, 0], win[f_case, :, 1]
+    for _ in range(win.shape[1]):  # windows may overlap: at most W moves
+        inside = (lo <= f_phi[:, None]) & (f_phi[:, None] < hi)
+        if not inside.any():
+            break
+        f_phi = np.where(inside.any(axis=1), np.where(inside, hi, -np.inf).max(axis=1), f_phi)
+    return f_phi
+
+
+def crossing_frequency_bounds(B0, B1, rel=0.01):
+    """An interval ``(lo, hi)`` holding every crossing frequency of one normalised case (any
+    delay), or None when no delay has an imaginary root (then certified).
+
+    The phase sweep of :func:`certify_crossings` with the whole positive imaginary axis as the
+    ray, where discs that reach it are kept instead of stopping the sweep: each step is the
+    largest that keeps every disc off the axis or at most ``rel`` of its eigenvalue's modulus
+    wide (at least 1e-3 rad, so that the work is bounded), and the interval spans the parts of
+    the axis that the discs reaching it cover. ``lo`` may be 0 (an eigenvalue of ``B0 + z B1``
+    within rounding of 0).
+    """
+    lo, hi = math.inf, -math.inf
+    phi = np.arange(_SEGMENTS) * (_TWO_PI / _SEGMENTS)
+    end = phi + _TWO_PI / _SEGMENTS
+    B0s, B1s = B0[None], B1[None]
+    while True:
+        active = np.nonzero(phi < end)[0]
+        if active.size == 0:
+            break
+        m = active.size
+        s = _decompose(np.broadcast_to(B0s, (m,) + B0.shape), np.broadcast_to(B1s, (m,) + B1.shape), phi[active])
+        redo = np.nonzero(~s.ok)[0]
+        if redo.size:
+            s = s.merge(redo, _decompose(np.broadcast_to(B0s, (redo.size,) + B0.shape),
+                                         np.broadcast_to(B1s, (redo.size,) + B1.shape),
+                                         phi[active][redo], extended=True))
+        if not s.ok.all():
+            raise ValueError("the eigenvectors of A0 + z A1 are numerically singular: the crossing "
+                             "frequencies cannot be bounded")
+        e, a = s.radii()
+        d = _ray_distance(s.lam, np.zeros(m))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = np.maximum(0.9 * (d - e) / a, (rel * np.abs(s.lam) - e) / a)  # off the axis, or narrow
+        t = np.where(a > 0, t, np.inf).min(axis=-1)
+        t = np.maximum(t, 2.0 * math.sin(0.5e-3))
+        h = np.where(t >= 2.0, np.inf, 2.0 * np.arcsin(np.minimum(t, 2.0) / 2.0))
+        r = e + a * np.minimum(t, 2.0)[:, None]  # the discs over the step
+        touch = d < r
+        if touch.any():
+            lo = min(lo, float(np.maximum(s.lam.imag - r, 0.0)[touch].min()))
+            hi = max(hi, float((s.lam.imag + r)[touch].max()))
+        phi[active] = phi[active] + h
+        phi = _chain(phi, end)
+    return None if math.isinf(lo) else (lo, hi)
+
+
+def _chain(phi, end):
+    """Segments are contiguous: a frontier that ran past its segment's end has also cleared the
+    next segment up to where it stopped (phi, end (N * K,) by case, segments in order)."""
+    K = _SEGMENTS
+    phi = phi.reshape(-1, K).copy()
+    end = end.reshape(-1, K)
+    for j in range(K - 1):
+        over = phi[:, j] >= end[:, j]
+        phi[:, j + 1] = np.where(over, np.maximum(phi[:, j + 1], phi[:, j]), phi[:, j + 1])
+    return phi.reshape(-1)
