@@ -293,6 +293,25 @@ def test_exact_roots_lambert_w():
     assert abs(r[0].imag) == pytest.approx(1.3372357014, abs=1e-9)
 
 
+def test_exact_roots_are_roots_each_once_whatever_the_degree():
+    """Issue 20: at N = 40 a collocation eigenvalue that had not converged polished into
+    621.7 + 3884j (relative residual 1.0), at N = 24 three polished into the root -38."""
+    A0 = np.array([[-8.1105, 5.5859], [3.8817, -18.4523]])
+    A1 = np.array([[-5.8343, 8.4043], [9.0606, -9.8538]])
+    tau = 0.002464
+    results = [dde_roots(A0, A1, tau, n_roots=6, N=N) for N in (24, 40, 80)]
+    for r in results:
+        e = np.exp(-r * tau)
+        M = r[:, None, None] * np.eye(2) - A0 - A1 * e[:, None, None]
+        scale = np.abs(r) + np.linalg.norm(A0, 2) + np.linalg.norm(A1, 2) * np.abs(e)
+        assert np.all(np.linalg.svd(M, compute_uv=False)[:, -1] / scale < 1e-12)
+        assert len({complex(np.round(x, 6)) for x in r}) == 6  # each root once
+        np.testing.assert_allclose(r, results[-1], rtol=1e-10)
+    assert results[0][0] == pytest.approx(-5.861, abs=1e-3)
+    raw = dde_roots(A0, A1, tau, n_roots=6, N=40, polish=False)  # unpolished: approximations
+    assert np.abs(raw[3:]).min() > 1e4  # the unconverged ones, which polish=True does not return
+
+
 def test_exact_primary_branch_crosses_at_the_margin():
     A0, A1 = lqr_system(30.0)
     tau, omega = delay_margin_exact(A0, A1)

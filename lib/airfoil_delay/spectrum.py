@@ -68,15 +68,29 @@ def dde_roots(A0, A1, tau, n_roots=None, N=24, polish=True):
     n_roots : int, optional
         How many roots to return, in [1, n (N + 1)] (default ``n``, the primary count).
     N : int, optional
-        Collocation degree, in [8, 400]; the rightmost roots converge spectrally in N.
+        Collocation degree to start from, in [8, 400]; the rightmost roots converge
+        spectrally in N.
     polish : bool, optional
-        Newton-polish each returned root on Eq. (24).
+        Return roots of Eq. (24) itself (default): the collocation's eigenvalues are
+        Newton-polished on the determinant, and only those whose residual
+        ``sigma_min(s I - A0 - A1 exp(-s tau))`` is at rounding level (relative to
+        ``|s| + ||A0|| + ||A1|| |exp(-s tau)|``; below :data:`ROOT_RESIDUAL`) are kept, each
+        once (collocation eigenvalues that are not yet converged polish into nothing or into
+        a root found already). The degree is doubled until the ``n_roots`` rightmost roots are
+        the same at N and 2 N (to 1e-8); ``False``: the collocation's eigenvalues as they are
+        (approximations, cheaper, as a root tracker needs them).
 
     Returns
     -------
     ndarray
         ``n_roots`` roots, by decreasing real part; of a conjugate pair, the one of
         positive imaginary part first.
+
+    Raises
+    ------
+    ValueError
+        On bad input, or (``polish``) when N = 400 does not give ``n_roots`` verified roots
+        that agree with those at half the degree.
 
     Examples
     --------
@@ -90,19 +104,73 @@ def dde_roots(A0, A1, tau, n_roots=None, N=24, polish=True):
     N = integer("N", N, low=8, high=400)
     n_roots = n if n_roots is None else integer("n_roots", n_roots, low=1, high=n * (N + 1))
     if tau == 0:
-        roots = np.linalg.eigvals(A0 + A1)
-    else:
-        x, D = cheb(N)
-        D = D * (2.0 / tau)  # theta = tau (x - 1) / 2 in [-tau, 0]
-        G = np.kron(D, np.eye(n))
-        G[:n, :] = 0.0
-        G[:n, :n] = A0
-        G[:n, -n:] = A1
-        roots = np.linalg.eigvals(G)
-    roots = _ordered(roots)[:n_roots]
-    if polish and tau > 0:
-        roots = _ordered(np.array([_newton_root(A0, A1, tau, s) for s in roots]))
-    return roots
+        return _ordered(np.linalg.eigvals(A0 + A1))[:n_roots]
+    if not polish:
+        return _ordered(_collocation(A0, A1, tau, N))[:n_roots]
+    previous = None
+    while True:
+        roots = _verified_roots(A0, A1, tau, N, n_roots)
+        if previous is not None and roots.size >= n_roots and previous.size >= n_roots and np.all(
+                np.abs(roots[:n_roots] - previous[:n_roots]) <= 1e-8 * np.maximum(1.0, np.abs(roots[:n_roots]))):
+            return roots[:n_roots]
+        if N == 400:
+            raise ValueError(f"the collocation up to degree N = 400 does not give {n_roots} verified roots "
+                             f"that agree with those at half the degree (tau = {tau:g} s): ask for fewer roots")
+        previous, N = roots, min(2 * N, 400)
+
+
+def _collocation(A0, A1, tau, N):
+    """Eigenvalues of the Chebyshev collocation of the delay equation's generator (degree N)."""
+    n = A0.shape[0]
+    x, D = cheb(N)
+    D = D * (2.0 / tau)  # theta = tau (x - 1) / 2 in [-tau, 0]
+    G = np.kron(D, np.eye(n))
+    G[:n, :] = 0.0
+    G[:n, :n] = A0
+    G[:n, -n:] = A1
+    return np.linalg.eigvals(G)
+
+
+#: A verified characteristic root: its relative residual (see :func:`dde_roots`) below this.
+ROOT_RESIDUAL = 1e-12
+
+
+def _verified_roots(A0, A1, tau, N, n_roots):
+    """The collocation's rightmost eigenvalues polished, verified, each root once, ordered."""
+    lam = _ordered(_collocation(A0, A1, tau, N))
+    s = _newton_roots(A0, A1, tau, lam[:min(lam.size, 2 * n_roots + 2 * A0.shape[0])])
+    ok = np.isfinite(s)
+    s = s[ok]
+    e = np.exp(-s * tau)
+    M = s[:, None, None] * np.eye(A0.shape[0]) - A0 - A1 * e[:, None, None]
+    scale = np.abs(s) + np.linalg.norm(A0, 2) + np.linalg.norm(A1, 2) * np.abs(e)
+    with np.errstate(all="ignore"):
+        residual = np.linalg.svd(M, compute_uv=False)[:, -1] / scale if s.size else np.zeros(0)
+    s = _ordered(s[residual < ROOT_RESIDUAL])
+    keep = []  # each root once: Newton from two collocation eigenvalues may land on one root
+    for r in s:
+        if all(abs(r - q) > 1e-8 * max(1.0, abs(r)) for q in keep):
+            keep.append(r)
+    return _ordered(np.array(keep, dtype=complex))
+
+
+def _newton_roots(A0, A1, tau, s, max_iter=30):
+    """:func:`newton_root` for many starting points at once (inf where a step is not finite)."""
+    eye = np.eye(A0.shape[0])
+    s = np.array(s, dtype=complex)
+    a = np.arange(s.size)
+    with np.errstate(all="ignore"):
+        for _ in range(max_iter):
+            if a.size == 0:
+                break
+            e = np.exp(-s[a] * tau)[:, None, None]
+            f, (df,) = det_and_derivatives(s[a, None, None] * eye - A0 - A1 * e, (eye + tau * A1 * e,))
+            step = f / df
+            bad = ~np.isfinite(step)
+            s[a[bad]] = np.inf
+            s[a[~bad]] -= step[~bad]
+            a = a[~bad & (np.abs(step) > 1e-14 * np.maximum(1.0, np.abs(s[a])))]
+    return s
 
 
 def _ordered(roots):
