@@ -33,8 +33,7 @@ $(STAMP): environment.txt lib/pyproject.toml
 venv: $(STAMP)
 
 figures: $(STAMP)
-	MPLBACKEND=Agg OPENBLAS_NUM_THREADS=1 $(BIN)/python tools/run_notebooks.py --out build/notebooks --jobs $(JOBS) $(NOTEBOOKS)
-	$(BIN)/python -m airfoil_delay.paper.report
+	MPLBACKEND=Agg OPENBLAS_NUM_THREADS=1 $(BIN)/python tools/run_notebooks.py --out build/notebooks --jobs $(JOBS) --report $(NOTEBOOKS)
 
 update-notebooks: $(STAMP)
 	MPLBACKEND=Agg OPENBLAS_NUM_THREADS=1 $(BIN)/python tools/run_notebooks.py --in-place --jobs $(JOBS) $(NOTEBOOKS)

@@ -25,6 +25,7 @@ from airfoil_delay import (
 from airfoil_delay.parameters import AirfoilParameters
 
 D = ad.design_lqr(30.0)
+SAMPLES = ad.sample_delay_margins(30.0, 1, {"k_h": ("uniform", 0.05)}, 20)
 A, B, G = D.A, D.B, D.G
 A0, A1 = D.A, -D.B @ D.G
 POLES = placement.paper_poles(A)
@@ -89,6 +90,50 @@ CASES = [
     ("measure after the end", lambda: simulation.measure_oscillation(
         np.linspace(0, 1, 100), np.sin(40 * np.linspace(0, 1, 100)), t_start=5), "t_start"),
     ("match_to", lambda: tracking.match_to(np.array([1, 2, 3]), np.array([1, 2])), "match_to needs"),
+    # issue 20: each of these was silent (a padded weighting, nan, a value from nothing) or raw
+    ("weighting short y_max", lambda: lqr.design_lqr(30.0, {"y_max": [0.01]}), "1 state weights; it needs 4"),
+    ("weighting 2 x 2 Q", lambda: lqr.design_lqr(30.0, {"Q": [[1, 0], [0, 1]]}), "2 state weights; it needs 4"),
+    ("weighting of 3", lambda: lqr.design_lqr(30.0, lqr.LQRWeighting("x", (0.01, 0.01, 1.0))), "3 state weights"),
+    ("weighting R 1 x 1", lambda: lqr.design_lqr(30.0, {"Q": np.eye(4).tolist(), "R": [[1.0]]}), "1 control weights"),
+    ("sample short weighting", lambda: ad.sample_delay_margins(30.0, {"y_max": [0.01]}, {"k_h": ("uniform", .05)}, 10),
+     "1 state weights"),
+    ("state_space 1e200", lambda: ad.state_space(1e200), "overflow"),
+    ("aerodynamic_matrices 1e200", lambda: model.aerodynamic_matrices(1e200), "overflow"),
+    ("system_matrices 1e200", lambda: model.system_matrices(1e200), "overflow"),
+    ("bryson 1e-200", lambda: lqr.bryson([1e-200]), "overflow"),
+    ("dynamic_matrix 1e300j", lambda: model.dynamic_matrix(1e300j, 30.0), "overflow"),
+    ("DelayMargin negative", lambda: ad.DelayMargin(-1, 1, "x"), "tau_c must be >= 0"),
+    ("DelayMargin nan", lambda: ad.DelayMargin(math.nan, 1, "x"), "tau_c must contain only finite"),
+    ("DelayMargin omega at inf", lambda: ad.DelayMargin(math.inf, 3.0, "x"), "nan where tau_c is inf"),
+    ("DelayMargin shapes", lambda: ad.DelayMargin(np.zeros(3), np.zeros(2), "x"), "one shape"),
+    ("probability nan", lambda: SAMPLES.probability_of_flutter(math.nan), "tau must contain only finite"),
+    ("probability < 0", lambda: SAMPLES.probability_of_flutter(-1.0), "tau (the loop's delay"),
+    ("convergence beyond n", lambda: SAMPLES.convergence([100]), "integers in [2, n = 20]"),
+    ("convergence 0", lambda: SAMPLES.convergence([0]), "integers in [2, n = 20]"),
+    ("convergence of 1", lambda: ad.sample_delay_margins(30.0, 1, {"k_h": ("uniform", .05)}, 1).convergence(),
+     "at least 2 samples"),
+    ("quantiles 1.5", lambda: SAMPLES.quantiles(1.5), "q (quantile levels)"),
+    ("sample V []", lambda: ad.sample_delay_margins([], 1, {"k_h": ("uniform", .05)}, 10), "non-empty"),
+    ("sample V '30'", lambda: ad.sample_delay_margins("30", 1, {"k_h": ("uniform", .05)}, 10), "V must be an array of numbers"),
+    ("sample width '0.05'", lambda: ad.sample_delay_margins(30.0, 1, {"k_h": ("uniform", "0.05")}, 10), "width must be a real"),
+    ("sample x_cg 100 %", lambda: ad.sample_delay_margins(30.0, 1, {"x_cg": ("uniform", 100)}, 10), "must stay below 1"),
+    ("client 5", lambda: ad.sample_delay_margins(30.0, 1, {"k_h": ("uniform", .05)}, 10, client=5), "dask.distributed.Client"),
+    ("sobol zero width", lambda: ad.sobol_indices(30.0, 1, {"k_h": ("uniform", 0.0)}, n_base=8), "widths > 0"),
+    ("robust_place rotate 5", lambda: placement.robust_place(A, B, POLES, rotate=5), "numpy.random.Generator"),
+    ("place_knv0 rotate str", lambda: placement.place_knv0(A, B, POLES, rotate="a"), "numpy.random.Generator"),
+    ("delay_free_stable n 5", lambda: ad.delay_free_stable(30.0, G, n_omega=5), "n_omega must be"),
+    ("delay_free_stable n 2.7", lambda: ad.delay_free_stable(30.0, G, n_omega=2.7), "n_omega must be"),
+    ("delay_free_stable n 1e9", lambda: ad.delay_free_stable(30.0, G, n_omega=10**9), "n_omega must be"),
+    ("delay_free_stable n 0", lambda: ad.delay_free_stable(30.0, G, n_omega=0), "n_omega must be"),
+    ("frequency_sweep n 0", lambda: delay.frequency_sweep(A0, A1, n_omega=0), "n_omega"),
+    ("V True", lambda: ad.design_lqr(True), "V must be a real number"),
+    ("V '30'", lambda: ad.state_space("30"), "V must be an array of numbers"),
+    ("simulate tau '0.02'", lambda: simulation.simulate(A0, A1, "0.02", 1.0), "tau must be a real"),
+    ("marginal at tau 0", lambda: delay.delay_margin_exact(
+        ad.state_space(0.0, AirfoilParameters.typical_section(100, -0.5, 0.25, 0.25, 0.2), "jones")[0], np.zeros((6, 6))),
+     "stable at tau = 0"),
+    ("no certificate on the exact model", lambda: ad.controlled_delay_margin(15.0, 1e-3 * G, aero="theodorsen"),
+     "cannot be certified"),
 ]
 
 

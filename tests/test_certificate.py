@@ -33,7 +33,7 @@ def _shear(i, j, s, n=4):
 
 
 def _rightmost(A0, A1, tau):
-    return dde_roots(A0, A1, tau, n_roots=6, N=40)[0].real
+    return dde_roots(A0, A1, tau, n_roots=2, N=40)[0].real
 
 
 def _stable_below_unstable_above(A0, A1, tau_c, rel=1e-3):

@@ -18,6 +18,7 @@ from airfoil_delay import (
     sobol_indices,
     state_space,
 )
+from airfoil_delay import dispersion
 from airfoil_delay.system import DelaySystem
 
 SEVEN = {f: ("uniform", 0.05) for f in ("k_h", "k_alpha", "m", "I_cg", "x_cg", "c_h", "c_alpha")}
@@ -166,6 +167,20 @@ def test_a_killed_worker_changes_nothing(cluster_client):
     assert result.n == 40000
     np.testing.assert_array_equal(result.tau_c, reference.tau_c)
     cluster_client.wait_for_workers(2, timeout=60)
+
+
+def test_a_cluster_left_without_workers_stops_the_run_with_an_error(monkeypatch):
+    """Issue 20: every worker gone, the run waited in f.result() for ever; now it says so."""
+    distributed = pytest.importorskip("distributed")
+    monkeypatch.setattr(dispersion, "NO_WORKER_GRACE", 3.0)
+    monkeypatch.setattr(dispersion, "POLL", 0.5)
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=":0") as cluster, \
+            distributed.Client(cluster) as client:
+        threading.Timer(0.5, lambda: cluster.scale(0)).start()
+        start = time.monotonic()
+        with pytest.raises(RuntimeError, match="no worker for 3 s"):
+            sample_delay_margins(30.0, 1, SEVEN, 200000, seed=9, chunk=4096, client=client)
+        assert time.monotonic() - start < 60
 
 
 def test_a_notebook_run_on_a_local_cluster_gives_the_paper_numbers():

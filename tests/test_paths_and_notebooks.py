@@ -170,6 +170,79 @@ def test_the_paper_setting_however_spelled_writes_the_same_bytes(tmp_path, scrat
 
 
 @pytest.mark.notebook
+@pytest.mark.parametrize("name", ["_V", "result"])
+def test_a_parameter_papermill_injects_is_never_ignored(tmp_path, scratch_root, name):
+    """Issue 20: -p _V 40 and -p result 40 were dropped silently (a private name, a name the
+    notebook binds later); every injected name is now checked like the others."""
+    run = _papermill(tmp_path, "02_table02_lqr_v30.ipynb", "-p", name, "40", root=scratch_root)
+    assert run.returncode != 0 and f"unknown parameter {name}" in (run.stdout + run.stderr)
+
+
+@pytest.mark.notebook
+def test_output_is_a_parameter_papermill_knows(tmp_path, scratch_root):
+    run = _papermill(tmp_path, "02_table02_lqr_v30.ipynb", "-p", "V", "31", "-p", "output", "mine", root=scratch_root)
+    assert run.returncode == 0, run.stderr[-2000:]
+    assert "unknown parameter" not in run.stderr and "Unable to parse" not in run.stderr
+    assert (scratch_root / "build/custom/mine/table2.json").is_file()
+
+
+_WRITER = """
+import sys
+from airfoil_delay.paper.paths import write_atomic
+path, tag = sys.argv[1], sys.argv[2]
+for i in range(150):
+    write_atomic(path, (tag * 50000) + f" {i}\\n")
+"""
+
+
+def test_concurrent_writers_leave_whole_files(tmp_path):
+    """Issue 20: a fixed temporary name let two writers of one file tear it (316 of 4000 reads)
+    and crash each other; unique names and a rename give every reader a whole file."""
+    target = tmp_path / "shared.json"
+    target.write_text("start\n", encoding="utf-8")
+    writers = [subprocess.Popen([sys.executable, "-c", _WRITER, str(target), tag]) for tag in "abc"]
+    seen = set()
+    while any(w.poll() is None for w in writers):
+        text = target.read_text(encoding="utf-8")
+        seen.add(text[:1])
+        assert text == "start\n" or (len(set(text.split(" ")[0])) == 1 and len(text.split(" ")[0]) == 50000), \
+            "a torn file"
+    assert [w.returncode for w in writers] == [0, 0, 0], "a writer crashed"
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")], "temporary files left"
+
+
+def test_the_report_step_is_inside_the_partial_set_marker(tmp_path, scratch_root, monkeypatch):
+    """Issue 20: make figures wrote reproduction.md after the marker was gone, so an interrupted
+    report left it missing or stale with nothing flagging it."""
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("run_notebooks", ROOT / "tools" / "run_notebooks.py")
+    runner = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(runner)
+    monkeypatch.setenv("AIRFOIL_DELAY_ROOT", str(scratch_root))
+    nb = tmp_path / "01_x.ipynb"
+    nb.write_text("{}", encoding="utf-8")
+
+    def ran(notebook, tmp):
+        Path(tmp).write_text("{}", encoding="utf-8")
+        return "ok", None, 0.0
+    monkeypatch.setattr(runner, "_execute", ran)
+    computed = scratch_root / "data" / "computed"
+
+    def interrupted(own_marker=None):
+        assert list(computed.glob(".incomplete-*")), "the marker is there while the report is written"
+        raise KeyboardInterrupt
+    monkeypatch.setattr(runner.report, "report", interrupted)
+    (computed / "reproduction.md").unlink(missing_ok=True)
+    assert runner.main(["--out", str(tmp_path / "out"), "--report", str(nb)]) == 130
+    assert list(computed.glob(".incomplete-*")) and not (computed / "reproduction.md").exists()
+    for marker in computed.glob(".incomplete-*"):
+        marker.unlink()
+    monkeypatch.setattr(runner.report, "report", lambda own_marker=None: "# report\n")
+    assert runner.main(["--out", str(tmp_path / "out"), "--report", str(nb)]) == 0
+    assert not list(computed.glob(".incomplete*")) and (computed / "reproduction.md").read_text() == "# report\n"
+
+
+@pytest.mark.notebook
 def test_a_figure_parameter_off_the_paper_leaves_the_paper_figure_alone(tmp_path, scratch_root):
     run = _papermill(tmp_path, "01_fig02_uncontrolled_stability.ipynb", "-p", "V_max", "40",
                      "-p", "dV", "2.0", root=scratch_root)
@@ -190,9 +263,8 @@ def test_an_interrupted_run_stops_and_leaves_the_stored_notebook_whole(tmp_path,
     proc = subprocess.Popen([sys.executable, str(ROOT / "tools" / "run_notebooks.py"), "--in-place",
                              str(nb)], env={**os.environ, "AIRFOIL_DELAY_ROOT": str(scratch_root)},
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
-    running = tmp_path / f".{nb.name}.running.ipynb"
     deadline = time.monotonic() + 60
-    while not running.exists() and time.monotonic() < deadline and proc.poll() is None:
+    while not list(tmp_path.glob(".*.running.ipynb")) and time.monotonic() < deadline and proc.poll() is None:
         time.sleep(0.1)
     time.sleep(6)  # the kernel started: inside the 120,000-case study
     os.killpg(proc.pid, signal.SIGINT)
@@ -200,7 +272,7 @@ def test_an_interrupted_run_stops_and_leaves_the_stored_notebook_whole(tmp_path,
     assert proc.returncode == 130, err.decode()[-2000:]
     assert nb.read_bytes() == before
     assert not list(tmp_path.glob(".*.running.ipynb"))
-    assert (scratch_root / "data" / "computed" / ".incomplete").exists()
+    assert list((scratch_root / "data" / "computed").glob(".incomplete-*"))
 
 
 def test_readme_library_example_runs():
@@ -284,4 +356,4 @@ def test_notebooks_run_in_parallel_report_in_order(tmp_path, scratch_root):
     lines = run.stdout.strip().splitlines()
     assert [ln.split()[1].rsplit("/", 1)[-1] for ln in lines] == names and all(" ok (" in ln for ln in lines)
     assert sorted(p.name for p in (tmp_path / "out").glob("*.ipynb")) == sorted(names)
-    assert not (scratch_root / "data" / "computed" / ".incomplete").exists()
+    assert not list((scratch_root / "data" / "computed").glob(".incomplete*"))

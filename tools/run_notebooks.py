@@ -1,7 +1,7 @@
 """Run the notebooks headlessly with papermill, reported in order, stopping at the first failure.
 
-    python tools/run_notebooks.py --out build/notebooks --jobs 2 notebooks/*.ipynb   # make figures
-    python tools/run_notebooks.py --in-place notebooks/*.ipynb              # make update-notebooks
+    python tools/run_notebooks.py --out build/notebooks --jobs 2 --report notebooks/*.ipynb   # make figures
+    python tools/run_notebooks.py --in-place notebooks/*.ipynb                       # make update-notebooks
 
 ``--out`` writes executed copies elsewhere, leaving the stored outputs that nbval
 compares against untouched. ``--in-place`` is the deliberate refresh of those
@@ -11,8 +11,11 @@ only what the notebooks print.
 Each notebook is executed into a temporary file and renamed into place only when
 it ran to the end, so an interrupted or failed run never leaves a notebook without
 its outputs. ``--jobs N`` runs N notebooks at once, each in its own kernel (they share
-no state); their reports and outputs are those of a run one by one. While the run lasts, ``data/computed/.incomplete`` says so (the
-figures and data written so far are a partial set); Ctrl-C stops the run with
+no state); their reports and outputs are those of a run one by one. While the run lasts,
+a marker ``data/computed/.incomplete-<pid>`` says so (the figures and data written so far are a
+partial set, and the report refuses them); ``--report`` then writes
+``data/computed/reproduction.md`` before the marker goes, so that an interrupted report is flagged
+too. Temporary names are unique: two runs at once do not collide. Ctrl-C stops the run with
 status 130.
 """
 import argparse
@@ -25,7 +28,8 @@ from pathlib import Path
 import nbformat
 import papermill as pm
 
-from airfoil_delay.paper.paths import computed_dir
+from airfoil_delay.paper import report
+from airfoil_delay.paper.paths import computed_dir, write_atomic
 
 KERNEL = "airfoil-delay"
 #: The kernel's own log (its transport, its start-up) is not the reader's concern: only
@@ -79,19 +83,21 @@ def main(argv=None):
     where.add_argument("--in-place", action="store_true", help="refresh the stored outputs")
     parser.add_argument("--jobs", type=int, default=1,
                         help="notebooks run at once, each in its own kernel (default 1)")
+    parser.add_argument("--report", action="store_true",
+                        help="write data/computed/reproduction.md once every notebook ran")
     parser.add_argument("notebooks", nargs="+", type=Path)
     args = parser.parse_args(argv)
     if args.jobs < 1:
         parser.error("--jobs must be >= 1")
     if args.out:
         args.out.mkdir(parents=True, exist_ok=True)
-    marker = computed_dir() / ".incomplete"
+    marker = computed_dir() / f"{report.INCOMPLETE}-{os.getpid()}"  # this run's own
     marker.write_text("a run of tools/run_notebooks.py has not finished: the outputs are a "
                       "partial set\n", encoding="utf-8")
     total = len(args.notebooks)
     notebooks = [nb.resolve() for nb in args.notebooks]  # papermill changes the working folder
     targets = [nb if args.in_place else args.out.resolve() / nb.name for nb in notebooks]
-    temps = [t.with_name(f".{t.name}.running.ipynb") for t in targets]
+    temps = [t.with_name(f".{t.stem}.{os.getpid()}.running.ipynb") for t in targets]  # unique per run
     # Each notebook in its own process (papermill's cwd is per process), or here, one by one.
     pool = ProcessPoolExecutor(max_workers=args.jobs) if args.jobs > 1 else None
     futures = [pool.submit(_execute, nb, tmp) for nb, tmp in zip(notebooks, temps)] if pool else \
@@ -123,6 +129,13 @@ def main(argv=None):
             pool.shutdown(wait=True, cancel_futures=True)
         for tmp in temps:
             tmp.unlink(missing_ok=True)
+    if status == 0 and args.report:
+        try:
+            path = write_atomic(computed_dir() / "reproduction.md", report.report(own_marker=marker.name))
+        except KeyboardInterrupt:
+            print("interrupted: the report was not written", file=sys.stderr)
+            return 130
+        print(f"wrote {path.relative_to(computed_dir().parents[1]).as_posix()}")
     if status == 0:
         marker.unlink(missing_ok=True)
     return status

@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-__all__ = ["finite_scalar", "finite_array", "square_matrix", "speeds", "integer", "matrix"]
+__all__ = ["finite_scalar", "finite_array", "finite_result", "square_matrix", "speeds", "integer", "matrix"]
 
 
 def finite_scalar(name, value, *, low=None, high=None, low_open=False, high_open=False):
@@ -33,7 +33,7 @@ def finite_scalar(name, value, *, low=None, high=None, low_open=False, high_open
     return x
 
 
-def finite_array(name, value, *, dtype=float, ndim=None):
+def finite_array(name, value, *, dtype=float, ndim=None, allow_inf=False, allow_nan=False):
     """Return ``value`` as an ndarray after checking that every entry is finite.
 
     With a real ``dtype`` (the default), complex input is refused rather than cast
@@ -55,9 +55,19 @@ def finite_array(name, value, *, dtype=float, ndim=None):
         raise ValueError(f"{name} must be an array of numbers") from None
     if ndim is not None and a.ndim != ndim:
         raise ValueError(f"{name} must have {ndim} dimension(s), got shape {a.shape}")
-    if not np.all(np.isfinite(a)):
-        raise ValueError(f"{name} must contain only finite values")
+    bad = (np.isinf(a) & (not allow_inf)) | (np.isnan(a) & (not allow_nan))
+    if np.any(bad):
+        allowed = " (or inf)" if allow_inf else " (or nan)" if allow_nan else ""
+        raise ValueError(f"{name} must contain only finite values{allowed}")
     return a
+
+
+def finite_result(what, *arrays):
+    """Raise a ValueError saying which input overflowed unless every array is finite."""
+    for a in arrays:
+        if not np.all(np.isfinite(a)):
+            raise ValueError(f"{what}: the model's matrices overflow (non-finite entries)")
+    return arrays[0] if len(arrays) == 1 else arrays
 
 
 def square_matrix(name, value, n=None, *, dtype=float):

@@ -32,6 +32,9 @@ from ._validation import finite_array
 
 __all__ = ["theodorsen", "theodorsen_laplace", "JONES", "rational"]
 
+#: Beyond this |k| or |p| Theodorsen's function is 1/2 + 1/(8 p) to rounding (scipy's K fails near 1e10).
+_LARGE = 1e8
+
 #: R. T. Jones' coefficients ``((A_1, beta_1), (A_2, beta_2))``: C(p) = 1 - sum A p / (p + beta).
 JONES = ((0.165, 0.0455), (0.335, 0.3))
 
@@ -51,9 +54,12 @@ def theodorsen(k):
     k = finite_array("k", k)
     if np.any(k < 0):
         raise ValueError("k must be >= 0 (the reduced frequency omega b / V of a harmonic motion)")
-    safe = np.where(k > 0, k, 1.0)
-    h1, h0 = scipy.special.hankel2(1, safe), scipy.special.hankel2(0, safe)
-    return _value(np.where(k > 0, h1 / (h1 + 1j * h0), 1.0 + 0j))
+    small, large = k < 1e-100, k > _LARGE  # C = 1 - O(k log k) and 1/2 - j / (8 k) + O(k^-2): to rounding
+    safe = np.where(small | large, 1.0, k)
+    # exponentially scaled Hankel functions: the common factor exp(j k) cancels, none overflows
+    h1, h0 = scipy.special.hankel2e(1, safe), scipy.special.hankel2e(0, safe)
+    big = np.where(large, k, 1.0)
+    return _value(np.where(small, 1.0 + 0j, np.where(large, 0.5 - 0.125j / big, h1 / (h1 + 1j * h0))))
 
 
 def theodorsen_laplace(p, slope=False):
@@ -76,13 +82,24 @@ def theodorsen_laplace(p, slope=False):
         raise ValueError("p must be finite")
     if np.any((p.real <= 0) & (p.imag == 0) & (p != 0)):
         raise ValueError("p must be off the negative real axis (the branch cut of Theodorsen's function)")
-    safe = np.where(p != 0, p, 1.0)
-    k1, k0 = scipy.special.kv(1, safe), scipy.special.kv(0, safe)
-    c = np.where(p != 0, k1 / (k0 + k1), 1.0 + 0j)
+    # |p| large or tiny: the asymptotic forms, exact to rounding there (K0 ~ -ln(p / 2) - gamma,
+    # K1 ~ 1 / p near 0; Hankel's expansions at infinity), where scipy's K overflows or fails
+    r = np.abs(p)
+    small, large = (r < 1e-100) & (p != 0), r > _LARGE
+    mid = ~(small | large) & (p != 0)
+    safe = np.where(mid, p, 1.0)
+    # exponentially scaled K: the factor exp(p) cancels in C and in its slope
+    k1, k0 = scipy.special.kve(1, safe), scipy.special.kve(0, safe)
+    tiny, huge = np.where(small, p, 1.0), np.where(large, p, 1.0)
+    log_term = np.log(tiny / 2) + np.euler_gamma
+    c = np.where(mid, k1 / (k0 + k1), np.where(large, 0.5 + 0.125 / huge, np.where(small, 1.0 + tiny * log_term, 1.0)))
     if not slope:
         return _value(c)
-    dk0, dk1 = -k1, -k0 - k1 / safe
-    dc = np.where(p != 0, (dk1 * (k0 + k1) - k1 * (dk0 + dk1)) / (k0 + k1) ** 2, np.nan)
+    # K0' = -K1, K1' = -K0 - K1 / p give dC/dp = C - (1 - C) - C (1 - C) / p, 1 - C = K0 / (K0 + K1):
+    # no cancellation, where the quotient rule on K0, K1 loses every digit near p = 0
+    d = k0 / (k0 + k1)
+    dc = np.where(mid, c - d - c * d / safe,
+                  np.where(large, -0.125 / huge ** 2, np.where(small, log_term + 1.0, np.nan)))
     return _value(c), _value(dc)
 
 

@@ -26,14 +26,15 @@ from SALib.analyze import sobol as sobol_analysis
 from SALib.sample import sobol as sobol_design
 
 from ._progress import progress
-from ._validation import finite_scalar, integer, matrix, speeds
+from ._validation import finite_array, finite_scalar, integer, matrix, speeds
 from .delay import delay_margin_exact
 from .lqr import LQRWeighting, design_lqr
 from .model import _params, state_space
 from .parameters import FIELDS, ParameterSamples
+from .system import MARGINAL
 
 __all__ = ["DelayMarginSamples", "sample_delay_margins", "sample_parameters", "SobolIndices", "sobol_indices",
-           "BLOCK", "DISTRIBUTIONS"]
+           "check_spread", "BLOCK", "DISTRIBUTIONS"]
 
 #: Cases drawn from one seed of the SeedSequence (the unit of reproducibility).
 BLOCK = 4096
@@ -82,8 +83,21 @@ def _spec(spread, n, nominal):
             if lowest < low or (low_open and lowest == low) or (name == "a_bar" and abs(x0) * (1 + reach) > 1):
                 raise ValueError(f"spread[{name!r}] = ({kind!r}, {r:g}) makes {name} non-physical: it reaches "
                                  f"{lowest:g}" + (" at 6 sigma" if kind == "normal" else "") + f" ({meaning})")
+        if x0 == 0 and r > 0:
+            raise ValueError(f"spread[{name!r}]: a relative spread of a nominal 0 is 0; give ('samples', values)")
+        if reach >= 1:  # a relative spread keeps every field's sign (x_cg has no other bound)
+            raise ValueError(f"spread[{name!r}] = ({kind!r}, {r:g}) reaches {reach:g} of the nominal {name}"
+                             + (" at 6 sigma" if kind == "normal" else "") + f": it must stay below 1, so that no "
+                             f"sample changes sign ({meaning})")
         spec[name] = (kind, r)
     return spec
+
+
+def check_spread(spread, n=1, params=None):
+    """Raise a ValueError unless ``spread`` is one that :func:`sample_delay_margins` takes for n
+    samples of the airfoil ``params`` (Table 1 by default): known fields, distributions and
+    widths, every airfoil it can give physical."""
+    _spec(spread, integer("n", n, low=1, high=10**9), _params(params))
 
 
 def _block(j, seed, spec, nominal):
@@ -146,7 +160,8 @@ def _margins(V, gains, samples, nominal):
     for i, (v, G) in enumerate(zip(V, gains)):
         A, B = state_space(float(v), air)
         A1 = -B @ G
-        stable = np.linalg.eigvals(A + A1).real.max(axis=-1) < 0  # without delay
+        poles = np.linalg.eigvals(A + A1)  # without delay; within rounding of the axis counts as unstable
+        stable = poles.real.max(axis=-1) < -MARGINAL * np.abs(poles).max(axis=-1)
         if stable.any():
             t, w = delay_margin_exact(A[stable], A1)
             tau[i, stable], omega[i, stable] = t, w
@@ -196,7 +211,10 @@ class DelayMarginSamples:
         return self.tau_c == 0
 
     def quantiles(self, q):
-        """The empirical quantiles of tau_c at levels ``q`` (along the samples)."""
+        """The empirical quantiles of tau_c at levels ``q`` (in [0, 1], along the samples)."""
+        q = finite_array("q", q)
+        if np.any((q < 0) | (q > 1)):
+            raise ValueError(f"q (quantile levels) must be in [0, 1], got {q.min():g} .. {q.max():g}")
         return np.quantile(self.tau_c, q, axis=-1)
 
     def probability_of_flutter(self, tau, confidence=0.95):
@@ -208,7 +226,9 @@ class DelayMarginSamples:
         -------
         p, low, high : ndarrays of the shape ``tau_c.shape[:-1] + np.shape(tau)``
         """
-        tau = np.asarray(tau, dtype=float)
+        tau = finite_array("tau", tau)
+        if np.any(tau < 0):
+            raise ValueError(f"tau (the loop's delay, s) must be >= 0, got {tau.min():g}")
         confidence = finite_scalar("confidence", confidence, low=0.0, low_open=True, high=1.0, high_open=True)
         t = np.sort(self.tau_c, axis=-1)
         p = np.apply_along_axis(lambda row: np.searchsorted(row, tau, side="right"), -1, t) / self.n
@@ -216,11 +236,19 @@ class DelayMarginSamples:
         return p, np.clip(p - eps, 0.0, 1.0), np.clip(p + eps, 0.0, 1.0)
 
     def convergence(self, sizes=None):
-        """Mean of tau_c and its standard error over the first ``sizes`` samples (nested)."""
-        sizes = np.unique(np.geomspace(10, self.n, 12).astype(int)) if sizes is None else np.asarray(sizes)
+        """Mean of tau_c and its standard error over the first ``sizes`` samples (nested), each
+        size an integer in [2, n] (by default 12 sizes from 10, or 2, up to n)."""
+        if self.n < 2:
+            raise ValueError("the convergence of the mean needs at least 2 samples (a standard error), got n = 1")
+        if sizes is None:
+            sizes = np.unique(np.geomspace(min(10, self.n), self.n, 12).astype(int))
+        else:
+            raw = finite_array("sizes", sizes)
+            if raw.ndim != 1 or raw.size == 0 or np.any(raw != np.round(raw)) or np.any((raw < 2) | (raw > self.n)):
+                raise ValueError(f"sizes must be a 1-D array of integers in [2, n = {self.n}], got {sizes!r}")
+            sizes = raw.astype(int)
         mean = np.array([self.tau_c[..., :k].mean(axis=-1) for k in sizes])
-        se = np.array([self.tau_c[..., :k].std(axis=-1, ddof=1) / math.sqrt(k) if k > 1 else math.nan
-                       for k in sizes])
+        se = np.array([self.tau_c[..., :k].std(axis=-1, ddof=1) / math.sqrt(k) for k in sizes])
         return sizes, mean, se
 
     def __repr__(self):
@@ -269,12 +297,14 @@ def sample_delay_margins(V, controller, spread, n, seed=0, client=None, params=N
     """
     nominal = _params(params)
     v = speeds(V)
-    if v.ndim > 1 or np.any(v <= 0):
-        raise ValueError("V must be a speed or a 1-D array of speeds, each > 0 m/s")
+    if v.ndim > 1 or v.size == 0 or np.any(v <= 0):
+        raise ValueError("V must be a speed or a non-empty 1-D array of speeds, each > 0 m/s")
     V_list = np.atleast_1d(v)
     n = integer("n", n, low=1, high=10**9)
     seed = integer("seed", seed, low=0)
     chunk = integer("chunk", chunk, low=1, high=10**8)
+    if client is not None and not all(callable(getattr(client, a, None)) for a in ("map", "scheduler_info")):
+        raise ValueError(f"client must be a dask.distributed.Client (or None: in process), got {client!r}")
     spec = _spec(spread, n, nominal)
     gains = _gains(V_list, controller, nominal)
     per = -(-chunk // BLOCK)
@@ -286,7 +316,7 @@ def sample_delay_margins(V, controller, spread, n, seed=0, client=None, params=N
     else:
         futures = client.map(_chunk, tasks, n=n, seed=seed, spec=spec, nominal=nominal, V=V_list, gains=gains,
                              pure=False)
-        parts = [f.result() for f in progress(futures, f"tau_c of {n} airfoils", min_items=2)]  # in task order
+        parts = _gather(client, futures, f"tau_c of {n} airfoils")
     samples = {name: np.concatenate([p[0][name] for p in parts]) for name in spec}
     tau = np.concatenate([p[1][0] for p in parts], axis=1)
     omega = np.concatenate([p[1][1] for p in parts], axis=1)
@@ -295,6 +325,37 @@ def sample_delay_margins(V, controller, spread, n, seed=0, client=None, params=N
     if v.ndim == 0:
         tau, omega = tau[0], omega[0]
     return DelayMarginSamples(float(v) if v.ndim == 0 else V_list, samples, tau, omega, n, seed, dict(spread))
+
+
+#: Seconds between looks at the cluster while waiting for a chunk, and how long a cluster may
+#: have no worker before the run gives up (the scheduler reruns a dead worker's chunks when
+#: another joins within it).
+POLL, NO_WORKER_GRACE = 2.0, 60.0
+
+
+def _gather(client, futures, what):
+    """The chunks' results in task order; a clear error, never a hang, when the cluster has had no
+    worker for :data:`NO_WORKER_GRACE` seconds or its scheduler cannot be reached."""
+    parts = []
+    for f in progress(futures, what, min_items=2):
+        idle = 0.0
+        while True:
+            try:
+                parts.append(f.result(timeout=POLL))
+                break
+            except TimeoutError:
+                pass
+            try:
+                workers = client.scheduler_info().get("workers", {})
+            except Exception as err:  # noqa: BLE001 - comm errors of several kinds
+                client.cancel(futures)
+                raise RuntimeError(f"the dask scheduler cannot be reached any more ({err}): the run stopped") from None
+            idle = idle + POLL if not workers else 0.0
+            if idle >= NO_WORKER_GRACE:
+                client.cancel(futures)
+                raise RuntimeError(f"the dask cluster has had no worker for {NO_WORKER_GRACE:g} s: the run stopped "
+                                   f"with {len(parts)} of {len(futures)} chunks done")
+    return parts
 
 
 @dataclasses.dataclass(frozen=True)
@@ -344,6 +405,9 @@ def sobol_indices(V, controller, spread, n_base=1024, seed=0, params=None):
     spec = _spec(spread, 1, nominal)
     if any(kind == "samples" for kind, _ in spec.values()):
         raise ValueError("sobol_indices needs distributions ('uniform' or 'normal'), not given samples")
+    flat = [name for name, (kind, r) in spec.items() if r == 0]
+    if flat:
+        raise ValueError(f"sobol_indices needs widths > 0: {', '.join(flat)} would not vary")
     names = tuple(spec)
     bounds, dists = [], []
     for name, (kind, r) in spec.items():

@@ -46,7 +46,11 @@ def bryson(maxima):
         x = None
     if x is None or x.ndim != 1 or x.size == 0 or np.any(np.isnan(x)) or np.any(x <= 0):
         raise ValueError("Bryson maxima must be a 1-D array of real values > 0 (math.inf for no weight)")
-    return np.diag((1.0 / x) ** 2)  # (1/x)^2 keeps 1/0.1^2 = 100 exact
+    with np.errstate(over="ignore"):
+        w = (1.0 / x) ** 2  # (1/x)^2 keeps 1/0.1^2 = 100 exact
+    if not np.all(np.isfinite(w)):
+        raise ValueError(f"Bryson maxima must be >= 1e-150 (their weights 1/max^2 overflow), got min {x.min():g}")
+    return np.diag(w)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -382,13 +386,16 @@ def design_lqr(V, weighting=1, params=None, aero="quasi-steady"):
     V = finite_scalar("V", V, low=0.0)
     w = LQRWeighting.of(weighting)
     A, B = state_space(V, params, aero)
-    n, q = A.shape[0], w.Q.shape[0]
-    if q > n:
-        raise ValueError(f"the weighting has {q} state weights; the model has {n} states")
+    n, q, m = A.shape[0], w.Q.shape[0], B.shape[1]
+    if q not in (2 * m, n):  # the structural states [h, alpha, h_dot, alpha_dot], or every state
+        raise ValueError(f"the weighting has {q} state weights; it needs {2 * m} (h, alpha, h_dot, "
+                         f"alpha_dot{', and the lag states get none' if n > 2 * m else ''})"
+                         + (f" or {n} (every state of the {aero} model)" if n != 2 * m else ""))
+    if w.R.shape[0] != m:
+        raise ValueError(f"the weighting has {w.R.shape[0]} control weights; the model has {m} inputs")
     Q = np.zeros((n, n))
     Q[:q, :q] = w.Q
     G = lqr_gain(A, B, Q, w.R)
-    m = B.shape[1]
     f, g = split_gain(G[:, :2 * m])  # on [h, alpha, h_dot, alpha_dot]; lag gains stay in G
     open_loop, closed = associate_poles(A, B, G)
     # Label what can be labelled: each oscillatory pair by its upper pole, the unstable

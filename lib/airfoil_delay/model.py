@@ -19,7 +19,7 @@ import math
 import numpy as np
 from scipy.optimize import brentq
 
-from ._validation import finite_scalar, speeds
+from ._validation import finite_result, finite_scalar, speeds
 from .aerodynamics import JONES, rational, theodorsen_laplace
 from .parameters import AirfoilParameters, ParameterSamples, matrix2
 from .tracking import follow, match_to, track_eigenvalues
@@ -84,7 +84,11 @@ def aerodynamic_matrices(V, params=None):
     C1 = q * matrix2(2 * b, b ** 2 * (1 + 2 * (0.5 - a)), -2 * b ** 2 * (0.5 + a), -2 * b ** 3 * a * (0.5 - a))
     K1 = q * matrix2(0.0, 2 * b, 0.0, -2 * b ** 2 * (0.5 + a))
     v = v[..., None, None]
-    return np.broadcast_to(Ma, np.broadcast_shapes(v.shape[:-2], Ma.shape[:-2]) + (2, 2)).copy(), v * C1, v ** 2 * K1
+    with np.errstate(over="ignore", invalid="ignore"):
+        Ca, Ka = v * C1, v ** 2 * K1
+    return finite_result(f"aerodynamic_matrices at V up to {float(np.max(v, initial=0)):g} m/s",
+                         np.broadcast_to(Ma, np.broadcast_shapes(v.shape[:-2], Ma.shape[:-2]) + (2, 2)).copy(),
+                         Ca, Ka)
 
 
 def aerodynamic_parts(params=None):
@@ -233,12 +237,13 @@ def dynamic_matrix(s, V, params=None, aero="quasi-steady", slope=False):
     Ms, Cs, Ks = structural_matrices(p)
     Ma, Cn, L, w0, w1 = aerodynamic_parts(p)
     S, W = s[..., None, None], v[..., None, None]
-    c, dc = (x[..., None, None] for x in circ(s * p.b / v, slope=True))
-    Lw = L[:, None] * (v[..., None] * w0 + s[..., None] * w1)[..., None, :]  # L (V w0 + s w1)^T
-    D = (Ms + Ma) * S ** 2 + (Cs + W * Cn) * S + Ks + W * c * Lw
-    if not slope:
-        return D
-    return D, 2 * (Ms + Ma) * S + Cs + W * Cn + W * (dc * (p.b / W) * Lw + c * np.outer(L, w1))
+    with np.errstate(all="ignore"):
+        c, dc = (x[..., None, None] for x in circ(s * p.b / v, slope=True))
+        Lw = L[:, None] * (v[..., None] * w0 + s[..., None] * w1)[..., None, :]  # L (V w0 + s w1)^T
+        D = (Ms + Ma) * S ** 2 + (Cs + W * Cn) * S + Ks + W * c * Lw
+        dD = 2 * (Ms + Ma) * S + Cs + W * Cn + W * (dc * (p.b / W) * Lw + c * np.outer(L, w1)) if slope else None
+    where = f"dynamic_matrix at |s| up to {float(np.abs(s).max(initial=0)):g} rad/s, V up to {float(v.max(initial=0)):g} m/s"
+    return finite_result(where, D, dD) if slope else finite_result(where, D)
 
 
 def state_space(V, params=None, aero="quasi-steady"):
@@ -269,7 +274,9 @@ def state_space(V, params=None, aero="quasi-steady"):
     >>> A.shape, B.shape
     ((4, 4), (4, 2))
     """
-    return _aero(aero)(V, params)
+    with np.errstate(all="ignore"):
+        A, B = _aero(aero)(V, params)
+    return finite_result(f"state_space at V up to {float(np.max(speeds(V), initial=0)):g} m/s", A, B)
 
 
 def eigenvalues(V, params=None, aero="quasi-steady"):

@@ -190,6 +190,9 @@ def place_knv0(A, B, poles, sweeps=5, rotate=None, starts=None):
     sweeps = integer("sweeps", sweeps, low=0, high=10**4)
     batched = starts is not None
     starts = 1 if starts is None else integer("starts", starts, low=1, high=10**6)
+    if rotate is not None and not isinstance(rotate, np.random.Generator):
+        raise ValueError(f"rotate must be a numpy.random.Generator (np.random.default_rng(seed)) or None, "
+                         f"got {rotate!r}")
     if batched and rotate is None:
         raise ValueError("starts needs rotate (a numpy.random.Generator): without it every start is the same")
     U, s, vh = np.linalg.svd(B)

@@ -76,8 +76,9 @@ def dde_roots(A0, A1, tau, n_roots=None, N=24, polish=True):
         ``sigma_min(s I - A0 - A1 exp(-s tau))`` is at rounding level (relative to
         ``|s| + ||A0|| + ||A1|| |exp(-s tau)|``; below :data:`ROOT_RESIDUAL`) are kept, each
         once (collocation eigenvalues that are not yet converged polish into nothing or into
-        a root found already). The degree is doubled until the ``n_roots`` rightmost roots are
-        the same at N and 2 N (to 1e-8); ``False``: the collocation's eigenvalues as they are
+        a root found already). The degree is doubled until the ``n_roots`` rightmost roots at N
+        are among the roots found at 2 N and those at 2 N among those at N (to 1e-8);
+        ``False``: the collocation's eigenvalues as they are
         (approximations, cheaper, as a root tracker needs them).
 
     Returns
@@ -110,13 +111,19 @@ def dde_roots(A0, A1, tau, n_roots=None, N=24, polish=True):
     previous = None
     while True:
         roots = _verified_roots(A0, A1, tau, N, n_roots)
-        if previous is not None and roots.size >= n_roots and previous.size >= n_roots and np.all(
-                np.abs(roots[:n_roots] - previous[:n_roots]) <= 1e-8 * np.maximum(1.0, np.abs(roots[:n_roots]))):
+        if previous is not None and roots.size >= n_roots and previous.size >= n_roots \
+                and _within(roots[:n_roots], previous) and _within(previous[:n_roots], roots):
             return roots[:n_roots]
         if N == 400:
             raise ValueError(f"the collocation up to degree N = 400 does not give {n_roots} verified roots "
                              f"that agree with those at half the degree (tau = {tau:g} s): ask for fewer roots")
         previous, N = roots, min(2 * N, 400)
+
+
+def _within(these, those):
+    """Whether each root of ``these`` is one of ``those`` (to 1e-8): the rightmost roots found at
+    one degree are among those found at the other (roots of equal real part may swap places)."""
+    return all(np.any(np.abs(those - r) <= 1e-8 * max(1.0, abs(r))) for r in these)
 
 
 def _collocation(A0, A1, tau, N):

@@ -13,7 +13,7 @@ import math
 import numpy as np
 import scipy.linalg
 
-from ._validation import matrix, square_matrix
+from ._validation import finite_array, matrix, square_matrix
 
 __all__ = ["DelaySystem", "DelayMargin", "plant_and_gain", "uncontrollable_mode", "check_stable_without_delay"]
 
@@ -57,15 +57,29 @@ def uncontrollable_mode(A, B, unstable_only=False):
     return None
 
 
+#: A pole whose real part is within this of the imaginary axis, relative to the largest pole's
+#: modulus, is on the axis to rounding: stability at tau = 0 cannot be decided.
+MARGINAL = 1e-12
+
+
 def check_stable_without_delay(poles, where=""):
-    """Raise unless every pole of ``A0 + A1`` (the loop at tau = 0) has real part < 0.
+    """Raise unless every pole of ``A0 + A1`` (the loop at tau = 0) has real part < 0, clearly:
+    below ``-MARGINAL`` times the largest pole's modulus (a pole within rounding of the axis
+    is no proof of stability).
 
     ``poles`` (..., n): for a stack, the first failing case is named (``where`` prefixes it).
     """
-    abscissa = np.asarray(poles).real.max(axis=-1)
-    if np.any(abscissa >= 0):
-        k = np.unravel_index(int(np.argmax(abscissa >= 0)), abscissa.shape)
+    poles = np.asarray(poles)
+    abscissa = poles.real.max(axis=-1)
+    scale = np.abs(poles).max(axis=-1)
+    bad = abscissa >= -MARGINAL * scale
+    if np.any(bad):
+        k = np.unravel_index(int(np.argmax(bad)), abscissa.shape)
         case = f"; case {tuple(int(i) for i in k)}" if abscissa.ndim else ""
+        if abscissa[k] < 0:
+            raise ValueError(f"the stability of the delayed system at tau = 0 cannot be decided{where}{case}: its "
+                             f"rightmost pole has real part {float(abscissa[k]):.4g}, within rounding of the "
+                             f"imaginary axis (poles up to {float(scale[k]):.4g} in modulus)")
         raise ValueError(f"the delayed system must be stable at tau = 0 (A0 + A1 Hurwitz){where}{case}: its "
                          f"rightmost pole has real part {float(abscissa[k]):.4g}")
 
@@ -155,10 +169,16 @@ class DelayMargin(tuple):
     """
 
     def __new__(cls, tau_c, omega_c, method):
-        if np.ndim(tau_c) or np.ndim(omega_c):  # many cases: arrays of one shape
-            pair = (np.asarray(tau_c, dtype=float), np.asarray(omega_c, dtype=float))
-        else:
-            pair = (float(tau_c), float(omega_c))
+        tau = finite_array("tau_c", tau_c, allow_inf=True, allow_nan=False)
+        omega = finite_array("omega_c", omega_c, allow_inf=False, allow_nan=True)
+        if tau.shape != omega.shape:
+            raise ValueError(f"tau_c and omega_c must have one shape, got {tau.shape} and {omega.shape}")
+        if np.any(tau < 0):
+            raise ValueError("tau_c must be >= 0 (s), or inf for a loop stable for every delay")
+        crossing = np.isfinite(tau) & (tau > 0)
+        if np.any(crossing & ~(omega > 0)) or np.any(np.isinf(tau) & ~np.isnan(omega)):
+            raise ValueError("omega_c must be > 0 (rad/s) where tau_c is a crossing, and nan where tau_c is inf")
+        pair = (tau, omega) if tau.ndim else (float(tau), float(omega))
         self = super().__new__(cls, pair)
         self.method = str(method)
         return self

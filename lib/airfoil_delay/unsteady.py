@@ -23,7 +23,7 @@ import math
 import numpy as np
 
 from ._linalg import det_and_derivatives
-from ._validation import finite_scalar, matrix, speeds
+from ._validation import finite_scalar, integer, matrix, speeds
 from .delay import delay_margin_exact, unit_crossings
 from .model import _aero, _params, aerodynamic_parts, dynamic_matrix, state_space, structural_matrices
 from .system import DelayMargin, DelaySystem
@@ -63,27 +63,57 @@ def delay_free_stable(V, G, params=None, aero="theodorsen", n_omega=20001):
     half-plane for every model and behaves as ``det(M) s^4`` at infinity, so the number
     of its zeros there is ``2 - Delta arg phi / pi`` (the phase change from 0 to
     infinity): the loop is stable exactly when the phase rises by 2 pi. The phase is
-    followed on a geometric grid up to where the ``s^4`` term dominates.
+    followed on a geometric grid of ``n_omega`` frequencies from ``1e-6 c`` to ``1e4 c``
+    (``c`` the largest quasi-steady closed-loop pole), refined by bisection wherever it
+    turns by more than pi/8 between neighbours; at the top the ``s^4`` term must dominate.
+
+    Parameters
+    ----------
+    n_omega : int, optional
+        The first grid, in [1001, 1e6] (the refinement makes the answer the same for any).
 
     Raises
     ------
     ValueError
-        If phi vanishes on the axis (a root on it) or the grid cannot follow the phase.
+        On bad input, if phi vanishes on the axis (a root on it), or if the phase cannot be
+        followed (a million frequencies do not resolve it, or ``s^4`` does not dominate at the top).
     """
     V = _speed(V)
+    n_omega = integer("n_omega", n_omega, low=1001, high=10**6)
     c = _frequency_scale(V, G, params)
-    omega = np.concatenate([[0.0], np.geomspace(1e-6 * c, 1e4 * c, int(n_omega))])
-    D, E = _loop_matrices(omega, V, G, params, aero)
-    phi = np.linalg.det(D + E)
-    if np.any(np.abs(phi) == 0):
-        raise ValueError("the loop without delay has a root on the imaginary axis")
-    step = np.abs(np.angle(phi[1:] / phi[:-1]))
-    if step.max() > math.pi / 4:
-        raise ValueError("the phase of det(D + M (g + s f)) changes too fast on the grid: raise n_omega")
+    p = _params(params)
+
+    def phase_of(w):
+        D, E = _loop_matrices(w, V, G, params, aero)
+        return np.linalg.det(D + E)
+
+    omega = np.concatenate([[0.0], np.geomspace(1e-6 * c, 1e4 * c, n_omega)])
+    phi = phase_of(omega)
+    for _ in range(40):  # bisect where the phase turns fast (each pass halves those intervals)
+        if np.any(np.abs(phi) == 0):
+            raise ValueError("the loop without delay has a root on the imaginary axis")
+        fast = np.nonzero(np.abs(np.angle(phi[1:] / phi[:-1])) > math.pi / 8)[0]
+        if fast.size == 0:
+            break
+        if omega.size + fast.size > 2 * 10**6:
+            fast = None
+            break
+        lo, hi = omega[fast], omega[fast + 1]
+        mid = np.where(lo > 0, np.sqrt(lo * hi), 0.5 * hi)
+        omega = np.insert(omega, fast + 1, mid)
+        phi = np.insert(phi, fast + 1, phase_of(mid))
+    else:
+        fast = None
+    if fast is None:
+        raise ValueError("the phase of det(D + M (g + s f)) cannot be followed on up to 2e6 frequencies")
+    top = phi[-1] / (np.linalg.det(structural_matrices(p)[0] + aerodynamic_parts(p)[0]) * (1j * omega[-1]) ** 4)
+    if abs(np.angle(top)) > 0.1:
+        raise ValueError("the s^4 term of det(D + M (g + s f)) does not dominate at the top of the grid: "
+                         "the count of unstable roots cannot be certified")
     turns = float(np.sum(np.angle(phi[1:] / phi[:-1]))) / math.pi  # Delta arg / pi
     unstable = round(2.0 - turns)
     if abs(2.0 - turns - unstable) > 0.05:
-        raise ValueError(f"the phase change {turns:.3f} pi is not a whole number of half-turns: raise n_omega")
+        raise ValueError(f"the phase change {turns:.3f} pi is not a whole number of half-turns")
     return unstable == 0
 
 
@@ -106,10 +136,9 @@ def _frequency_domain_margin(V, G, params, aero, n_omega=8001):
         raise ValueError("|mu| does not decay at the top of the frequency grid: no certificate above it")
     crossings = [(float(np.mod(np.angle(-z), 2 * math.pi) / w), float(w))
                  for w, z in unit_crossings(mu, omega, modulus)]
-    if not crossings:
-        if modulus.max() < 1.0:
-            return DelayMargin(math.inf, math.nan, f"{aero} sweep")
-        raise ValueError("|mu| exceeds 1 with no crossing on the grid: the margin cannot be certified")
+    if not crossings:  # "stable for every delay" would need a certificate the grid does not give
+        raise ValueError(f"no crossing on the frequency grid ({'|mu| < 1 at every sample' if modulus.max() < 1.0 else '|mu| exceeds 1 without passing it'}): "
+                         f"stability for every delay cannot be certified on the {aero} model")
     tau, w = min(crossings)
     return DelayMargin(tau, w, f"{aero} sweep")
 

@@ -30,6 +30,10 @@ __all__ = ["ITEMS", "DispersionStudy", "FamiliesUnderDispersion", "cluster"]
 SEVEN = {f: ["uniform", 0.05] for f in ("k_h", "k_alpha", "m", "I_cg", "x_cg", "c_h", "c_alpha")}
 
 
+#: Seconds to wait for a scheduler at an address before saying it cannot be reached.
+CONNECT_TIMEOUT = 10.0
+
+
 @contextlib.contextmanager
 def cluster(scheduler):
     """A dask Client for ``scheduler`` ("" for none: in process), closed afterwards."""
@@ -46,7 +50,12 @@ def cluster(scheduler):
                                       dashboard_address=":0") as local, distributed.Client(local) as client:
             yield client
         return
-    with distributed.Client(scheduler) as client:
+    try:
+        client = distributed.Client(scheduler, timeout=CONNECT_TIMEOUT)
+    except (OSError, TimeoutError) as err:
+        raise ValueError(f"scheduler {scheduler!r} cannot be reached within {CONNECT_TIMEOUT:g} s ({err}); "
+                         "give a running scheduler's address, 'local:N' or ''") from None
+    with client:
         yield client
 
 

@@ -5,7 +5,6 @@ through pyplot, so they need no display and leave no global state. PNGs are
 written without a software/date stamp, so that rerunning gives identical files.
 """
 import hashlib
-import os
 
 import matplotlib
 import numpy as np
@@ -14,7 +13,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.ticker import MaxNLocator
 
-from .paths import absolute, output_dir, relative
+from .paths import absolute, output_dir, relative, replacing
 
 __all__ = ["style", "new_figure", "save", "SavedFigure", "fingerprint", "absolute", "STABLE",
            "UNSTABLE", "PUBLISHED", "response", "response_panel", "fig2"]
@@ -96,9 +95,8 @@ def save(fig, name, paper_setting=True, setting=None, folder=None):
     path = output_dir("figures", paper_setting, {"figure": name, **(setting or {})}, folder) / f"{name}.png"
     with matplotlib.rc_context(_STYLE):
         for target, metadata in ((path, PNG_METADATA), (path.with_suffix(".pdf"), PDF_METADATA)):
-            tmp = target.with_name(f".{name}.tmp{target.suffix}")
-            fig.savefig(tmp, metadata=metadata)
-            os.replace(tmp, target)
+            with replacing(target) as tmp:
+                fig.savefig(tmp, metadata=metadata, format=target.suffix[1:])
     return SavedFigure(relative(path), fingerprint(fig))
 
 

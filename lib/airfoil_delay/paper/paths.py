@@ -5,14 +5,16 @@ from the project root: ``$AIRFOIL_DELAY_ROOT`` when set, else the nearest folder
 above the working directory holding ``data/published``, else the checkout this
 package was installed from.
 """
+import contextlib
 import hashlib
 import json
 import os
 import re
+import tempfile
 from pathlib import Path
 
 __all__ = ["project_root", "published_dir", "computed_dir", "figures_dir", "errata_path",
-           "custom_dir", "output_dir", "relative", "absolute", "write_atomic"]
+           "custom_dir", "output_dir", "relative", "absolute", "replacing", "write_atomic"]
 
 
 def _is_root(path):
@@ -116,11 +118,28 @@ def absolute(relative_path):
     return project_root() / relative_path
 
 
-def write_atomic(path, text):
-    """Write ``text`` to ``path`` through a temporary file and a rename, so that an
-    interrupted run leaves the old file or the new one, never half of one."""
+@contextlib.contextmanager
+def replacing(path):
+    """``with replacing(path) as tmp:`` write ``tmp``; on leaving, it replaces ``path`` by a rename
+    (atomic), so that readers and an interrupted run see the old file or the new one, never half
+    of one. The temporary name is unique (in ``path``'s folder, so the rename stays on one file
+    system): two runs writing one file at once do not collide; each leaves a whole file. On an
+    error the temporary file is removed and ``path`` is left as it was."""
     path = Path(path)
-    tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(text, encoding="utf-8")
-    os.replace(tmp, path)
+    fd, name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=f".tmp{path.suffix}")
+    os.close(fd)
+    tmp = Path(name)
+    try:
+        yield tmp
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+
+
+def write_atomic(path, text):
+    """Write ``text`` to ``path`` through a uniquely named temporary file and a rename
+    (:func:`replacing`)."""
+    path = Path(path)
+    with replacing(path) as tmp:
+        tmp.write_text(text, encoding="utf-8")
     return path

@@ -10,7 +10,7 @@ import ast
 import functools
 import json
 
-from . import extensions, extensions_dispersion, section2, section4_1, section4_2, section4_3, supplements
+from . import extensions, extensions_dispersion, section2, section4_1, section4_2, section4_3, settings, supplements
 from . import items as items_module
 from .items import Run
 from .paths import project_root
@@ -87,16 +87,35 @@ def _notebook_names():
     return frozenset(names)
 
 
+def _injected(namespace):
+    """The names papermill injected (its ``# Parameters`` cell, in IPython's input history ``In``)."""
+    cells = namespace.get("In")
+    if not isinstance(cells, list):
+        return set()
+    for source in reversed(cells):
+        if isinstance(source, str) and source.lstrip().startswith("# Parameters"):
+            try:
+                body = ast.parse(source).body
+            except SyntaxError:
+                return set()
+            return {n.id for stmt in body if isinstance(stmt, ast.Assign)
+                    for t in stmt.targets for n in ast.walk(t) if isinstance(n, ast.Name)}
+    return set()
+
+
 def parameters(namespace):
     """The parameters a notebook holds: the literal values bound in ``namespace``
     (its ``globals()``: the parameters cell and what papermill injected), for
     :func:`run`, which refuses any that the item does not take. Names that the
     notebooks' other cells bind (``result``, ``paths``, ...) are left out, so that
-    rerunning the cell in Jupyter after later ones does not look like a parameter."""
+    rerunning the cell in Jupyter after later ones does not look like a parameter;
+    but every name papermill injected is kept (``-p _V 40`` or ``-p result 40`` is then
+    refused as unknown, not ignored)."""
     own = _notebook_names()
+    injected = _injected(namespace)
     return {k: v for k, v in namespace.items()
-            if not k.startswith("_") and k not in ("In", "Out") and k not in own
-            and isinstance(v, _LITERAL)}
+            if k in injected or (not k.startswith("_") and k not in ("In", "Out") and k not in own
+                                 and isinstance(v, _LITERAL))}
 
 
 def run(item_id, output="", **setting):
@@ -134,6 +153,7 @@ def run(item_id, output="", **setting):
         raise ValueError(f"unknown parameter{'s' if len(unknown) > 1 else ''} {', '.join(unknown)}: "
                          f"{it.notebook} takes {', '.join(it.setting)}")
     values = {**it.setting, **setting}
+    settings.check(it, values)
     return Run(it, values, same_setting(values, it.setting), output)
 
 

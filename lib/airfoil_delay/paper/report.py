@@ -27,14 +27,21 @@ def _saved_checks(errata):
     return out
 
 
-def report():
+#: Name (and prefix) of the markers of a run of the notebooks that has not finished.
+INCOMPLETE = ".incomplete"
+
+
+def report(own_marker=None):
     """Markdown report: per published table, its numbers by class, and every erratum.
 
-    Built from what the notebooks saved in ``data/computed`` (run ``make figures``).
+    Built from what the notebooks saved in ``data/computed`` (run ``make figures``); refused
+    while a run of them has not finished (its marker ``.incomplete*``; ``own_marker`` names the
+    caller's own, which it removes after writing the report).
     """
-    if (computed_dir() / ".incomplete").exists():
-        raise ValueError("data/computed/ is a partial set: the last run of the notebooks did not "
-                         "finish (rerun make figures)")
+    partial = [p.name for p in computed_dir().glob(f"{INCOMPLETE}*") if p.name != own_marker]
+    if partial:
+        raise ValueError("data/computed/ is a partial set: a run of the notebooks has not finished "
+                         f"({', '.join(sorted(partial))}; rerun make figures)")
     errata = load_errata()
     all_checks = _saved_checks(errata)
     head = ["printed precision", "tolerance", "sign", "erratum", "input"]
