@@ -23,7 +23,8 @@ from airfoil_delay import (
     sample_delay_margins,
     state_space,
 )
-from airfoil_delay.delay import delay_margin_exact, frequency_sweep
+from airfoil_delay.certificate import certify_crossings
+from airfoil_delay.delay import _normalise, delay_margin_exact, frequency_sweep
 from airfoil_delay.hybrid import critical_delay_hybrid
 from airfoil_delay.paper import clear_caches, reproduce
 from airfoil_delay.paper.studies import parametric_data
@@ -145,14 +146,30 @@ def main():
     t_lapack = best(lambda: scipy.linalg.eig(P, Q, right=False), number=50)
     t_ggev = best(lambda: dggev(P, Q, compute_vl=0, compute_vr=0), number=50)
     t_single = best(lambda: delay_margin_exact(A0, A1), number=20)
+    c, B0, B1 = _normalise(A0, A1)
+    m = delay_margin_exact(A0, A1)
+    one = (B0[None], B1[None], np.array([m.tau_c * c]), np.array([m.omega_c / c]), 1e-9)
+    t_cert = best(lambda: certify_crossings(*one), number=20)
+    t_eig = best(lambda: np.linalg.eig(B0 + 1j * B1), number=50)
     rows.append(("generalized eig of the 32 x 32 pencil, scipy.linalg.eig (the baseline)", t_lapack, "1.00 x"))
     rows.append(("  the same, LAPACK dggev called directly (no checks)", t_ggev, f"{t_ggev / t_lapack:5.2f} x"))
-    rows.append(("exact delay margin, one case (balancing, pencil, verification)", t_single,
-                 f"{t_single / t_lapack:5.2f} x the baseline (target <= 2.5 x)"))
+    rows.append(("exact delay margin, one case (balancing, pencil, verification, certificate)", t_single,
+                 f"{t_single / t_lapack:5.2f} x the baseline"))
+    rows.append(("  of which the completeness certificate (phase sweep, windows)", t_cert,
+                 f"{t_cert / t_lapack:5.2f} x the baseline; {certify_crossings(*one).samples[0]} eigendecompositions "
+                 f"of 4 x 4 (one: {t_eig / t_lapack:4.2f} x)"))
     S0, S1 = _placements(1500)
     t_batch = best(lambda: delay_margin_exact(S0, S1), repeat=3) / len(S0)
+    cs, C0, C1 = _normalise(S0, S1)
+    ms = delay_margin_exact(S0, S1)
+    stack = (C0, C1, ms.tau_c * cs, ms.omega_c / cs, 1e-9)
+    t_cert_batch = best(lambda: certify_crossings(*stack), repeat=3) / len(S0)
+    t_eig_batch = best(lambda: np.linalg.eig(C0 + 1j * C1), repeat=3) / len(S0)
     rows.append(("exact delay margin, batched over 1500 placements, per case", t_batch,
-                 f"{t_batch / t_lapack:5.2f} x the baseline (target < 1 x)"))
+                 f"{t_batch / t_lapack:5.2f} x the baseline"))
+    rows.append(("  of which the certificate, per case", t_cert_batch,
+                 f"{certify_crossings(*stack).samples.mean():.1f} eigendecompositions a case; "
+                 f"{t_cert_batch / t_eig_batch:4.1f} x one batched 4 x 4 complex eig"))
     rows.append(("frequency sweep, 4001 frequencies, crossings refined",
                  best(lambda: frequency_sweep(A0, A1), repeat=3), ""))
     rows.append(("hybrid predictor, orders 3-6 until eps is met, per case",

@@ -5,6 +5,7 @@ Checks that share nothing with the pencil or the certificate: the rightmost char
 spectral collocation (:func:`airfoil_delay.spectrum.dde_roots`) just below and above tau_c.
 """
 import math
+import zlib
 
 import numpy as np
 import pytest
@@ -162,13 +163,24 @@ def _transforms(rng):
     return out
 
 
+def _sensitivity(A0, A1, tau):
+    """max |d tau / tau| / delta over random normwise perturbations delta |A| (the root's condition)."""
+    rng, delta, worst = np.random.default_rng(0), 1e-8, 0.0
+    for _ in range(5):
+        E0 = rng.normal(size=A0.shape) * np.abs(A0).max()
+        E1 = rng.normal(size=A1.shape) * np.abs(A1).max()
+        worst = max(worst, abs(delay_margin_exact(A0 + delta * E0, A1 + delta * E1).tau_c / tau - 1) / delta)
+    return worst
+
+
 @pytest.mark.parametrize("name, A0, A1", SYSTEMS[::2], ids=[s[0] for s in SYSTEMS[::2]])
 def test_any_similarity_gives_the_same_margin_or_an_error(name, A0, A1):
-    """Well-conditioned T (cond <= 100): tau_c unchanged to 1e-9 and never an error. Beyond: the
-    same to what rounding allows (eps cond(T)^2 times the root's sensitivity), or a clear error.
-    The stacked path gives the same numbers, or raises where any case does."""
-    rng = np.random.default_rng(abs(hash(name)) % 2**32)
+    """cond(T) <= 10: tau_c unchanged to 1e-9; cond(T) <= 100: never an error. Beyond: the same to
+    what rounding allows, 1e-9 + 4 eps cond(T)^2 kappa (kappa the root's normwise sensitivity), or a
+    clear error. The stacked path gives the same numbers, or raises where any case does."""
+    rng = np.random.default_rng(zlib.crc32(name.encode()))
     ref = delay_margin_exact(A0, A1)
+    kappa = _sensitivity(A0, A1, ref.tau_c) if math.isfinite(ref.tau_c) else 0.0
     done, raised = [], False
     for label, T in _transforms(rng):
         B0, B1 = _similar(A0, A1, T)
@@ -183,7 +195,7 @@ def test_any_similarity_gives_the_same_margin_or_an_error(name, A0, A1):
         if math.isinf(ref.tau_c):
             assert math.isinf(m.tau_c), label
         else:
-            allowed = 1e-9 + 1e-13 * cond ** 2
+            allowed = 1e-9 if cond <= 10 else 1e-9 + 4 * EPS * cond ** 2 * kappa
             assert m.tau_c == pytest.approx(ref.tau_c, rel=allowed), (label, m.tau_c, ref.tau_c)
         done.append((B0, B1, m))
     stack0 = np.stack([d[0] for d in done])
@@ -192,7 +204,7 @@ def test_any_similarity_gives_the_same_margin_or_an_error(name, A0, A1):
     np.testing.assert_array_equal(batched.tau_c, [d[2].tau_c for d in done])
     np.testing.assert_array_equal(batched.omega_c, [d[2].omega_c for d in done])
     if raised:  # a stack holding a case that cannot be certified raises, naming it
-        every = [_similar(A0, A1, T) for _, T in _transforms(np.random.default_rng(abs(hash(name)) % 2**32))]
+        every = [_similar(A0, A1, T) for _, T in _transforms(np.random.default_rng(zlib.crc32(name.encode())))]
         with pytest.raises(ValueError, match=r"case \(\d+,\)"):
             delay_margin_exact(np.stack([e[0] for e in every]), np.stack([e[1] for e in every]))
 

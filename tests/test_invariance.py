@@ -1,5 +1,6 @@
 """The delay margin does not depend on units: state scaling and time scaling (issue 9)."""
 import math
+import zlib
 
 import numpy as np
 import pytest
@@ -41,7 +42,7 @@ def _same(a, b, rel=1e-9):
 @pytest.mark.parametrize("name, A0, A1", _paper_systems() + _random_systems(40, seed=9),
                          ids=lambda x: x if isinstance(x, str) else "")
 def test_delay_margin_is_unit_free(name, A0, A1):
-    rng = np.random.default_rng(abs(hash(name)) % 2**32)
+    rng = np.random.default_rng(zlib.crc32(name.encode()))  # str hashes vary per process
     tau0, omega0 = delay_margin_exact(A0, A1)
     sweep0 = frequency_sweep(A0, A1).tau_c if math.isfinite(tau0) else None
     scalings = [np.diag([1, 1e3, 1, 1e3]), np.diag([1e3, 1e3, 1, 1]), np.diag([1e-3, 1, 1e3, 1])]

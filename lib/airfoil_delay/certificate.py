@@ -50,8 +50,9 @@ _U = np.finfo(float).eps / 2  # unit roundoff
 #: relative to ||B0|| + ||B1|| + omega, below this (on the normalised problem).
 ROOT_RESIDUAL = 1e-9
 #: Phase segments swept side by side per case (fixed, so that a case gets the same samples alone
-#: or in a stack: two halve the rounds of a single case for 10 % more samples in a stack).
-_SEGMENTS = 4
+#: or in a stack). One: the fewest samples (about 4 a case on the airfoil: the window about the
+#: crossing and three steps); more segments take fewer rounds for one case but more samples.
+_SEGMENTS = 1
 #: A sweep step below this (radians) is a sign of an eigenvalue close to the ray: Newton is tried.
 _STALL = 1e-4
 #: Samples of one case beyond which the sweep gives up (work that would not end).
@@ -180,38 +181,38 @@ def _decompose_chunk(B0, B1, phi, extended):
     dominates), in extended precision (numpy's long double: 64-bit mantissa on x86; where it is
     double itself, the bounds are only stricter)."""
     M, n, _ = B0.shape
-    with np.errstate(all="ignore"):
-        lam, X = np.linalg.eig(B0 + np.exp(-1j * phi)[:, None, None] * B1)
-        Xi = _inverse(X)
-        aX, aXi = np.abs(X), np.abs(Xi)
-        kappa = aX.sum(axis=-1).max(axis=-1) * aXi.sum(axis=-1).max(axis=-1)
-        # |X^-1| [(|B0| + |B1|) |X|, |B1| |X|, |X|]: rounding of the products below, in one product
-        aB1 = np.abs(B1)
-        S = np.concatenate([(np.abs(B0) + aB1) @ aX, aB1 @ aX, aX], axis=-1)
-        bounds = aXi @ S
-        if extended:
-            real, cplx = np.longdouble, np.clongdouble
-            X, Xi, B0, B1 = X.astype(cplx), Xi.astype(cplx), B0.astype(real), B1.astype(real)
-            z = np.exp(-1j * phi.astype(real))
-        else:
-            z = np.exp(-1j * phi)
-        u = float(np.finfo(z.real.dtype).eps) / 2
-        gamma = 8.0 * (n + 2) * u  # rounding of a product of three n x n complex matrices, generously
-        # X^-1 [B0 X, B1 X, X] in one product
-        G = Xi @ np.concatenate([B0 @ X, B1 @ X, X], axis=-1)
-        G1 = G[..., n:2 * n]
-        P = np.abs(G[..., :n] + z[:, None, None] * G1 - lam[..., :, None] * np.eye(n)).astype(float)
-        F = G1.astype(complex)
-        aF = np.abs(F)
-        W = np.abs(G[..., 2 * n:] - np.eye(n)).astype(float) + gamma * bounds[..., 2 * n:]
-        w = W.sum(axis=-1).max(axis=-1)  # ||X^-1 X - I||: the exact inverse of X is (I + W)^-1 Xi
-        shrink = w / (1.0 - w)
-        Fu = gamma * bounds[..., n:2 * n] + 4 * u * aF
-        R = P * (1 + 4 * _U) + gamma * bounds[..., :n] + 4 * u * aF  # and z's own rounding
-        zR = shrink * (P.sum(axis=-1) + np.abs(lam)).max(axis=-1)
-        zF = shrink * aF.sum(axis=-1).max(axis=-1)
-        ok = (w < 0.25) & np.isfinite(zR) & np.isfinite(zF) & np.isfinite(R).all(axis=(-2, -1)) \
-            & np.isfinite(aF).all(axis=(-2, -1))
+    # floating-point warnings are the callers' to ignore: a non-finite bound makes a sample unusable
+    lam, X = np.linalg.eig(B0 + np.exp(-1j * phi)[:, None, None] * B1)
+    Xi = _inverse(X)
+    aX, aXi = np.abs(X), np.abs(Xi)
+    kappa = aX.sum(axis=-1).max(axis=-1) * aXi.sum(axis=-1).max(axis=-1)
+    # |X^-1| [(|B0| + |B1|) |X|, |B1| |X|, |X|]: rounding of the products below, in one product
+    aB1 = np.abs(B1)
+    S = np.concatenate([(np.abs(B0) + aB1) @ aX, aB1 @ aX, aX], axis=-1)
+    bounds = aXi @ S
+    if extended:
+        real, cplx = np.longdouble, np.clongdouble
+        X, Xi, B0, B1 = X.astype(cplx), Xi.astype(cplx), B0.astype(real), B1.astype(real)
+        z = np.exp(-1j * phi.astype(real))
+    else:
+        z = np.exp(-1j * phi)
+    u = float(np.finfo(z.real.dtype).eps) / 2
+    gamma = 8.0 * (n + 2) * u  # rounding of a product of three n x n complex matrices, generously
+    # X^-1 [B0 X, B1 X, X] in one product
+    G = Xi @ np.concatenate([B0 @ X, B1 @ X, X], axis=-1)
+    G1 = G[..., n:2 * n]
+    P = np.abs(G[..., :n] + z[:, None, None] * G1 - lam[..., :, None] * np.eye(n)).astype(float)
+    F = G1.astype(complex)
+    aF = np.abs(F)
+    W = np.abs(G[..., 2 * n:] - np.eye(n)).astype(float) + gamma * bounds[..., 2 * n:]
+    w = W.sum(axis=-1).max(axis=-1)  # ||X^-1 X - I||: the exact inverse of X is (I + W)^-1 Xi
+    shrink = w / (1.0 - w)
+    Fu = gamma * bounds[..., n:2 * n] + 4 * u * aF
+    R = P * (1 + 4 * _U) + gamma * bounds[..., :n] + 4 * u * aF  # and z's own rounding
+    zR = shrink * (P.sum(axis=-1) + np.abs(lam)).max(axis=-1)
+    zF = shrink * aF.sum(axis=-1).max(axis=-1)
+    ok = (w < 0.25) & np.isfinite(zR) & np.isfinite(zF) & np.isfinite(R).all(axis=(-2, -1)) \
+        & np.isfinite(aF).all(axis=(-2, -1))
     return _Samples(lam, F, Fu, R, zR, zF, kappa, ok)
 
 
@@ -236,18 +237,16 @@ def _forward_steps(s, phi, tstar):
     e, a = s.radii()
     margin = d - e
     rise = np.where(np.isfinite(tstar), 1.0 / tstar, 0.0)[:, None]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = np.where(a > 0, margin / a, np.where(margin > 0, np.inf, -np.inf))
-        # past the kink h* (where the end's distance overtakes d) the bound only grows if a < rise
-        kink = (d - (w0[:, None] - s.lam.imag)) / rise
-        never = (a < rise) & (margin > 0) & (margin - a * kink > 0)
-    t = np.where(never, np.inf, t)
+    t = np.where(a > 0, margin / a, np.where(margin > 0, np.inf, -np.inf))
+    # past the kink h* (where the end's distance overtakes d) the bound only grows if a < rise
+    kink = (d - (w0[:, None] - s.lam.imag)) / rise
+    t = np.where((a < rise) & (margin > 0) & (margin - a * kink > 0), np.inf, t)
     k = np.argmin(t, axis=-1)
-    pick = lambda x: np.take_along_axis(x, k[:, None], axis=-1)[:, 0]  # noqa: E731
-    t = pick(t)
+    rows = np.arange(k.size)
+    t = t[rows, k]
     h = np.where(t >= 2.0, np.inf, 2.0 * np.arcsin(np.clip(t, 0.0, 2.0) / 2.0))  # |z' - z| = 2 sin(h / 2)
     h = np.where(s.ok & (t > 0), h, 0.0)
-    return h, k, pick(margin), pick(d), pick(e)
+    return h, k, margin[rows, k], d[rows, k], e[rows, k]
 
 
 def _sample_steps(B0, B1, phi, tstar, s=None):
@@ -314,12 +313,11 @@ def _windows(s, k, phi_r, tstar):
     Bq = np.abs(v.real)[:, None] - r1
     C0 = np.abs(lam_k.real)[:, None] + r0
     disc = Bq * Bq - 4.0 * A2 * C0
-    with np.errstate(all="ignore"):
-        root = np.sqrt(np.where(disc > 0, disc, 0.0))
-        d_lo = 2.0 * C0 / (Bq + root)
-        d_hi = np.where(A2 > 0, (Bq + root) / (2.0 * A2), np.inf)
-        top = lam_k.imag[:, None] + np.abs(v.imag)[:, None] * d_lo + A2 * d_lo ** 2 + r0 + r1 * d_lo
-        own = s.ok[:, None] & (Bq > 0) & (disc > 0) & (top < (phi_r[:, None] - d_lo) / tstar[:, None])
+    root = np.sqrt(np.where(disc > 0, disc, 0.0))
+    d_lo = 2.0 * C0 / (Bq + root)
+    d_hi = np.where(A2 > 0, (Bq + root) / (2.0 * A2), np.inf)
+    top = lam_k.imag[:, None] + np.abs(v.imag)[:, None] * d_lo + A2 * d_lo ** 2 + r0 + r1 * d_lo
+    own = s.ok[:, None] & (Bq > 0) & (disc > 0) & (top < (phi_r[:, None] - d_lo) / tstar[:, None])
     # the other discs, per eps and per ray end (M, E, n): rows j != k, their sums without column k
     R_rest = np.where(off[:, None, :], s.R, 0.0).sum(axis=-1)
     F_rest = np.where(off[:, None, :], Fabs, 0.0).sum(axis=-1)
@@ -329,8 +327,7 @@ def _windows(s, k, phi_r, tstar):
     def reach(w0):
         """How far (|z' - z|) the other discs stay off the ray from w0 (M, W): (M, E, W)."""
         d = _ray_distance(np.repeat(s.lam, w0.shape[1], axis=0), w0.reshape(-1)).reshape(M, w0.shape[1], n)
-        with np.errstate(all="ignore"):
-            t = (d[:, None, :, :] - e_other[:, :, None, :]) / a_other[:, :, None, :]
+        t = (d[:, None, :, :] - e_other[:, :, None, :]) / a_other[:, :, None, :]
         return np.where(off[:, None, None, :], t, np.inf).min(axis=-1)
 
     widths = _WIDTHS[None, None, :]
@@ -342,15 +339,14 @@ def _windows(s, k, phi_r, tstar):
     lo = np.where(own[..., None] & (lo > d_lo[..., None]), lo, 0.0).max(axis=(1, 2))
     both = np.isfinite(tstar) & (lo > 0) & (hi > 0)
     # existence, per eps: the narrowed disc isolated and off the axis at +-delta_1
-    with np.errstate(all="ignore"):
-        d1 = np.minimum(1.01 * d_lo + 1e-300, 0.5 * (d_lo + d_hi))
-        reach_k = r0 + r1 * d1 + np.abs(Fkk)[:, None] * d1  # (M, E): where disc k can go
-        gap = np.abs(lam_k[:, None] - s.lam)[:, None, :]  # (M, 1, n)
-        apart = np.where(off[:, None, :], gap - reach_k[..., None] - e_other - a_other * d1[..., None] > 0,
-                         True).all(axis=-1)
-        w_lo = lam_k.imag[:, None] - np.abs(v.imag)[:, None] * d1 - A2 * d1 ** 2 - r0 - r1 * d1
-        exists = s.ok[:, None] & (Bq > 0) & (disc > 0) & (d1 < d_hi) & apart & (w_lo > 0)
-        tau_hi = np.where(exists, (phi_r[:, None] + d1) / w_lo, np.inf).min(axis=1)
+    d1 = np.minimum(1.01 * d_lo + 1e-300, 0.5 * (d_lo + d_hi))
+    reach_k = r0 + r1 * d1 + np.abs(Fkk)[:, None] * d1  # (M, E): where disc k can go
+    gap = np.abs(lam_k[:, None] - s.lam)[:, None, :]  # (M, 1, n)
+    apart = np.where(off[:, None, :], gap - reach_k[..., None] - e_other - a_other * d1[..., None] > 0,
+                     True).all(axis=-1)
+    w_lo = lam_k.imag[:, None] - np.abs(v.imag)[:, None] * d1 - A2 * d1 ** 2 - r0 - r1 * d1
+    exists = s.ok[:, None] & (Bq > 0) & (disc > 0) & (d1 < d_hi) & apart & (w_lo > 0)
+    tau_hi = np.where(exists, (phi_r[:, None] + d1) / w_lo, np.inf).min(axis=1)
     return (np.where(both, lo * (1 - 1e-12), 0.0), np.where(both, hi * (1 - 1e-12), 0.0),
             exists.any(axis=1), tau_hi)
 
@@ -391,6 +387,11 @@ def certify_crossings(B0, B1, tau, omega, rtol):
     ``tau``, ``omega`` (N,): the smallest verified crossing known (inf, nan: none). Returns a
     :class:`CrossingCertificate` whose ``tau_c`` may be smaller (a crossing the sweep found).
     """
+    with np.errstate(all="ignore"):  # a non-finite bound makes its sample unusable, said per case
+        return _certify(B0, B1, tau, omega, rtol)
+
+
+def _certify(B0, B1, tau, omega, rtol):
     N, n, _ = B0.shape
     cand_tau, cand_omega = np.array(tau, dtype=float), np.array(omega, dtype=float)
     tau, omega = np.full(N, math.inf), np.full(N, math.nan)  # what is shown so far
@@ -547,7 +548,7 @@ def _skip_windows(f_case, f_phi, win):
     return f_phi
 
 
-def crossing_frequency_bounds(B0, B1, rel=0.01):
+def crossing_frequency_bounds(B0, B1, rel=0.1):
     """An interval ``(lo, hi)`` holding every crossing frequency of one normalised case (any
     delay), or None when no delay has an imaginary root (then certified).
 
@@ -558,6 +559,11 @@ def crossing_frequency_bounds(B0, B1, rel=0.01):
     the axis that the discs reaching it cover. ``lo`` may be 0 (an eigenvalue of ``B0 + z B1``
     within rounding of 0).
     """
+    with np.errstate(all="ignore"):
+        return _frequency_bounds(B0, B1, rel)
+
+
+def _frequency_bounds(B0, B1, rel):
     lo, hi = math.inf, -math.inf
     phi = np.arange(_SEGMENTS) * (_TWO_PI / _SEGMENTS)
     end = phi + _TWO_PI / _SEGMENTS
@@ -578,8 +584,7 @@ def crossing_frequency_bounds(B0, B1, rel=0.01):
                              "frequencies cannot be bounded")
         e, a = s.radii()
         d = _ray_distance(s.lam, np.zeros(m))
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = np.maximum(0.9 * (d - e) / a, (rel * np.abs(s.lam) - e) / a)  # off the axis, or narrow
+        t = np.maximum(0.9 * (d - e) / a, (rel * np.abs(s.lam) - e) / a)  # off the axis, or narrow
         t = np.where(a > 0, t, np.inf).min(axis=-1)
         t = np.maximum(t, 2.0 * math.sin(0.5e-3))
         h = np.where(t >= 2.0, np.inf, 2.0 * np.arcsin(np.minimum(t, 2.0) / 2.0))

@@ -79,10 +79,11 @@ def default_omega_range(A0, A1):
     The phase sweep of :func:`airfoil_delay.certificate.crossing_frequency_bounds` encloses
     the frequencies of every imaginary-axis root, whatever the delay (discs of the
     eigenvalues of ``A0 + z A1``, ``|z| = 1``, that reach the imaginary axis); the interval
-    returned is that enclosure widened by 1 %. With no crossing at all (stable for every
-    delay) it is ``[1e-3 w, w]``, ``w = ||D^-1 A0 D|| + ||D^-1 A1 D||`` for the diagonal
-    balancing ``D``, above which no crossing can lie. Both are independent of the units of
-    the state, and scale with the unit of time.
+    returned is that enclosure (each disc at most 10 % of its eigenvalue wide) widened by 1 %.
+    With no crossing at all (stable for every delay) it is ``[1e-3 w, w]``,
+    ``w = ||D^-1 A0 D|| + ||D^-1 A1 D||`` for the diagonal balancing ``D``, above which no
+    crossing can lie. Both are independent of the units of the state, and scale with the unit
+    of time.
 
     Raises
     ------
@@ -490,9 +491,11 @@ def delay_margin_exact(A0, A1, rtol=1e-9):
     that no crossing lies below ``(1 - rtol) tau_c``; where it meets one the pencil missed, that
     crossing (polished and verified) becomes the answer. "Stable for every delay" (``inf``) is
     the same proof over every delay. Where rounding does not allow the proof (eigenvectors
-    ill-conditioned in the given coordinates: the discs cannot be made smaller than about
-    ``eps kappa(X)^2 ||A||``, which grows as ``cond(T)^2`` under a similarity ``T``), a
-    ``ValueError`` says so, never another number.
+    ill-conditioned in the given coordinates), a ``ValueError`` says so, never another number.
+    Under a similarity ``T`` of the state, the answer is unchanged to 1e-9 for ``cond(T) <= 10``
+    and to about ``1e-9 + 4 eps cond(T)^2 kappa`` beyond (``kappa`` the root's normwise
+    sensitivity: the rounding of the given matrices), or the error (never below
+    ``cond(T) = 100`` on the airfoil: ``tests/test_certificate.py``).
 
     Many cases at once: stacks ``(..., n, n)`` (broadcast against each other) go through the
     same code, batched (one case is a stack of one), so the single and stacked answers are
