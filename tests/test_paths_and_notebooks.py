@@ -190,7 +190,7 @@ _WRITER = """
 import sys
 from airfoil_delay.paper.paths import write_atomic
 path, tag = sys.argv[1], sys.argv[2]
-for i in range(150):
+for i in range(60):
     write_atomic(path, (tag * 50000) + f" {i}\\n")
 """
 

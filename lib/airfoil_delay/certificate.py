@@ -53,6 +53,8 @@ ROOT_RESIDUAL = 1e-9
 #: or in a stack). One: the fewest samples (about 4 a case on the airfoil: the window about the
 #: crossing and three steps); more segments take fewer rounds for one case but more samples.
 _SEGMENTS = 1
+#: Segments of :func:`crossing_frequency_bounds` (one case at a time: rounds cost more than samples).
+_BOUND_SEGMENTS = 16
 #: A sweep step below this (radians) is a sign of an eigenvalue close to the ray: Newton is tried.
 _STALL = 1e-4
 #: Samples of one case beyond which the sweep gives up (work that would not end).
@@ -565,8 +567,8 @@ def crossing_frequency_bounds(B0, B1, rel=0.1):
 
 def _frequency_bounds(B0, B1, rel):
     lo, hi = math.inf, -math.inf
-    phi = np.arange(_SEGMENTS) * (_TWO_PI / _SEGMENTS)
-    end = phi + _TWO_PI / _SEGMENTS
+    phi = np.arange(_BOUND_SEGMENTS) * (_TWO_PI / _BOUND_SEGMENTS)  # one case: few rounds, not few samples
+    end = phi + _TWO_PI / _BOUND_SEGMENTS
     B0s, B1s = B0[None], B1[None]
     while True:
         active = np.nonzero(phi < end)[0]
@@ -594,14 +596,13 @@ def _frequency_bounds(B0, B1, rel):
             lo = min(lo, float(np.maximum(s.lam.imag - r, 0.0)[touch].min()))
             hi = max(hi, float((s.lam.imag + r)[touch].max()))
         phi[active] = phi[active] + h
-        phi = _chain(phi, end)
+        phi = _chain(phi, end, _BOUND_SEGMENTS)
     return None if math.isinf(lo) else (lo, hi)
 
 
-def _chain(phi, end):
+def _chain(phi, end, K=_SEGMENTS):
     """Segments are contiguous: a frontier that ran past its segment's end has also cleared the
-    next segment up to where it stopped (phi, end (N * K,) by case, segments in order)."""
-    K = _SEGMENTS
+    next segment up to where it stopped (phi, end (N * K,) by case, K segments in order)."""
     phi = phi.reshape(-1, K).copy()
     end = end.reshape(-1, K)
     for j in range(K - 1):
