@@ -1,7 +1,7 @@
 """Small linear-algebra pieces shared by the Newton refinements of Eq. (24)."""
 import numpy as np
 
-__all__ = ["det_and_derivatives", "kron_sum"]
+__all__ = ["det_and_derivatives", "kron_sum", "inverse"]
 
 
 def det_and_derivatives(M, dMs):
@@ -24,6 +24,20 @@ def det_and_derivatives(M, dMs):
             stack[..., 1 + i * n + j, :, j] = D[..., :, j]
     dets = np.linalg.det(stack)
     return dets[..., 0], tuple(dets[..., 1 + i * n: 1 + (i + 1) * n].sum(axis=-1) for i in range(d))
+
+
+def inverse(M):
+    """``inv(M)`` for stacks ``M`` (N, n, n); a matrix exactly singular gets nan (the others their inverse)."""
+    try:
+        return np.linalg.inv(M)
+    except np.linalg.LinAlgError:  # one exactly singular: invert one by one
+        inv = np.full(M.shape, np.nan, dtype=np.result_type(M, float))
+        for k in range(M.shape[0]):
+            try:
+                inv[k] = np.linalg.inv(M[k])
+            except np.linalg.LinAlgError:
+                pass
+        return inv
 
 
 def kron_sum(X):

@@ -63,10 +63,11 @@ def finite_array(name, value, *, dtype=float, ndim=None, allow_inf=False, allow_
 
 
 def finite_result(what, *arrays):
-    """Raise a ValueError saying which input overflowed unless every array is finite."""
+    """Raise a ValueError saying which input overflowed unless every array is finite (``what``: the
+    message's start, or a callable giving it, built only then)."""
     for a in arrays:
         if not np.all(np.isfinite(a)):
-            raise ValueError(f"{what}: the model's matrices overflow (non-finite entries)")
+            raise ValueError(f"{what() if callable(what) else what}: the model's matrices overflow (non-finite entries)")
     return arrays[0] if len(arrays) == 1 else arrays
 
 

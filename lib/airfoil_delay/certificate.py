@@ -39,7 +39,7 @@ import math
 
 import numpy as np
 
-from ._linalg import det_and_derivatives
+from ._linalg import det_and_derivatives, inverse
 
 __all__ = ["CrossingCertificate", "certify_crossings", "crossing_frequency_bounds", "ROOT_RESIDUAL"]
 
@@ -163,20 +163,6 @@ def _decompose(B0, B1, phi, extended=False):
                       for f in dataclasses.fields(_Samples)))
 
 
-def _inverse(X):
-    """inv(X) for stacks; nan where singular."""
-    try:
-        return np.linalg.inv(X)
-    except np.linalg.LinAlgError:
-        Xi = np.full_like(X, np.nan)
-        for m in range(X.shape[0]):
-            try:
-                Xi[m] = np.linalg.inv(X[m])
-            except np.linalg.LinAlgError:
-                pass
-        return Xi
-
-
 def _decompose_chunk(B0, B1, phi, extended):
     """The eigendecomposition in double precision; the residuals and products that bound the
     discs in double or, where the coordinates are ill-conditioned (rounding of |X^-1| |B| |X|
@@ -185,7 +171,7 @@ def _decompose_chunk(B0, B1, phi, extended):
     M, n, _ = B0.shape
     # floating-point warnings are the callers' to ignore: a non-finite bound makes a sample unusable
     lam, X = np.linalg.eig(B0 + np.exp(-1j * phi)[:, None, None] * B1)
-    Xi = _inverse(X)
+    Xi = inverse(X)
     aX, aXi = np.abs(X), np.abs(Xi)
     kappa = aX.sum(axis=-1).max(axis=-1) * aXi.sum(axis=-1).max(axis=-1)
     # |X^-1| [(|B0| + |B1|) |X|, |B1| |X|, |X|]: rounding of the products below, in one product
@@ -437,17 +423,11 @@ def _certify(B0, B1, tau, omega, rtol):
         tau[case[win]], omega[case[win]], tau_hi[case[win]] = t_r[win], w_r[win], t_hi[win]
         tstar[case[win]] = ts[win]
         keep = hi > 0
-        case, lo, hi = case[keep], phi_r[keep] - lo[keep], phi_r[keep] + hi[keep]
-        while case.size:  # one window per case at a time (a case may get several at once)
-            first = np.unique(case, return_index=True)[1]
-            c = case[first]
+        for c, lo_c, hi_c in _one_per_case(case[keep], phi_r[keep] - lo[keep], phi_r[keep] + hi[keep]):
             if n_win[c].max() == store[0].shape[1]:  # grow the capacity
                 store[0] = np.concatenate([store[0], np.zeros_like(store[0])], axis=1)
-            store[0][c, n_win[c]] = np.stack([lo[first], hi[first]], axis=-1)
+            store[0][c, n_win[c]] = np.stack([lo_c, hi_c], axis=-1)
             n_win[c] += 1
-            rest = np.ones(case.size, dtype=bool)
-            rest[first] = False
-            case, lo, hi = case[rest], lo[rest], hi[rest]
 
     # frontiers: _SEGMENTS per case, each sweeping its segment forward
     K = _SEGMENTS
@@ -495,13 +475,8 @@ def _certify(B0, B1, tau, omega, rtol):
             cc = f_case[idx[usable]]
             if cc.size:
                 w_r, t_r, good = polish(B0[cc], B1[cc], seed_w[usable], seed_t[usable])
-                cc, w_r, t_r = cc[good], w_r[good], t_r[good]
-                while cc.size:  # a case's candidates one at a time: each may lower its tau*
-                    one = np.unique(cc, return_index=True)[1]
-                    admit(cc[one], w_r[one], t_r[one])
-                    rest = np.ones(cc.size, dtype=bool)
-                    rest[one] = False
-                    cc, w_r, t_r = cc[rest], w_r[rest], t_r[rest]
+                for group in _one_per_case(cc[good], w_r[good], t_r[good]):  # each may lower its tau*
+                    admit(*group)
         f_phi = _chain(f_phi, f_end)
         moving = h > 10 * _STALL
         f_tries[active[moving]] = 0
@@ -514,11 +489,8 @@ def _certify(B0, B1, tau, omega, rtol):
     loose = ~failed & np.isfinite(tau) & (tau_hi > tau * (1.0 + rtol))
     for case in np.nonzero(loose)[0]:
         failed[case] = True
-        need = 10.0 ** math.ceil(math.log10(10.0 * (tau_hi[case] / tau[case] - 1.0)))
         reason[case] = (f"the crossing at tau_c is shown to exist only at a delay below {tau_hi[case] / tau[case]:.6g} "
-                        f"tau_c (rounding), not within rtol = {rtol:.0e}"
-                        + (f"; certifying to rtol = {need:.0e} may succeed" if need <= 1e-2 else
-                           "; no rtol up to 1e-2 would do: use better-conditioned state coordinates"))
+                        f"tau_c (rounding), not within rtol = {rtol:.0e}" + _rtol_hint(tau_hi[case] / tau[case] - 1.0, rtol))
     return CrossingCertificate(tau, omega, ~failed, samples, kappa, tuple(reason), float(rtol))
 
 
@@ -528,15 +500,32 @@ def _why(s, j, k, e, phi, tau, omega, rtol):
     where = f"phase {phi:.6g} rad, eigenvector condition {s.kappa[j]:.3g}"
     if not s.ok[j]:
         return f"the eigenvectors of A0 + z A1 are numerically singular ({where}): the margin cannot be certified"
-    need = 10.0 ** math.ceil(math.log10(max(10.0 * e / max(abs(lam), np.finfo(float).tiny), 1e-300)))
-    hint = (f"; certifying to rtol = {need:.0e} may succeed" if rtol < need <= 1e-2 else
-            "; no rtol up to 1e-2 would do: use better-conditioned state coordinates")
+    hint = _rtol_hint(e / max(abs(lam), np.finfo(float).tiny), rtol)
     if math.isfinite(tau) and abs(lam - 1j * omega) <= 1e-6 * abs(lam) + 10 * e:
         return (f"rounding (discs of radius {e:.2g} about the eigenvalue {lam:.6g} of A0 + z A1, {where}) "
                 f"cannot separate the crossing at tau_c from delays down to (1 - rtol) tau_c, "
                 f"rtol = {rtol:.0e}{hint}")
     return (f"an eigenvalue {lam:.6g} of A0 + z A1 lies within rounding ({e:.2g}) of the imaginary axis, "
             f"where no crossing could be shown to exist ({where}){hint}")
+
+
+def _rtol_hint(rounding, rtol):
+    """What to say of rtol when rounding of relative size ``rounding`` stopped the proof."""
+    need = 10.0 ** math.ceil(math.log10(max(10.0 * rounding, 1e-300)))
+    if rtol < need <= 1e-2:
+        return f"; certifying to rtol = {need:.0e} may succeed"
+    return "; no rtol up to 1e-2 would do: use better-conditioned state coordinates"
+
+
+def _one_per_case(case, *values):
+    """Groups ``(case, *values)`` of the entries, each group with a case at most once, in order of
+    appearance (a case's second window or candidate comes in the next group)."""
+    while case.size:
+        first = np.unique(case, return_index=True)[1]
+        yield (case[first], *(v[first] for v in values))
+        rest = np.ones(case.size, dtype=bool)
+        rest[first] = False
+        case, values = case[rest], tuple(v[rest] for v in values)
 
 
 def _skip_windows(f_case, f_phi, win):

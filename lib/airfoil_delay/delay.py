@@ -27,7 +27,7 @@ import numpy as np
 from scipy.linalg.lapack import dgebal, dggev
 from scipy.optimize import brentq
 
-from ._linalg import kron_sum
+from ._linalg import inverse, kron_sum
 from .certificate import ROOT_RESIDUAL, certify_crossings, crossing_frequency_bounds, newton, polish, residuals
 from ._validation import finite_array, finite_scalar, integer
 from .system import DelayMargin, DelaySystem, check_stable_without_delay
@@ -580,15 +580,7 @@ class _Uncertified(ValueError):
 
 def _inverse_and_condition(M):
     """``inv(M)`` and its 1-norm condition number for stacks; inf (and nan) where singular."""
-    try:
-        inv = np.linalg.inv(M)
-    except np.linalg.LinAlgError:  # one exactly singular: invert one by one
-        inv = np.full(M.shape, np.nan, dtype=M.dtype)
-        for k in range(M.shape[0]):
-            try:
-                inv[k] = np.linalg.inv(M[k])
-            except np.linalg.LinAlgError:
-                pass
+    inv = inverse(M)
     with np.errstate(invalid="ignore"):
         cond = np.abs(M).sum(axis=-2).max(axis=-1) * np.abs(inv).sum(axis=-2).max(axis=-1)
     return inv, np.where(np.isfinite(cond), cond, np.inf)

@@ -31,7 +31,7 @@ from .delay import delay_margin_exact
 from .lqr import LQRWeighting, design_lqr
 from .model import _params, state_space
 from .parameters import FIELDS, ParameterSamples
-from .system import MARGINAL
+from .system import clearly_stable
 
 __all__ = ["DelayMarginSamples", "sample_delay_margins", "sample_parameters", "SobolIndices", "sobol_indices",
            "check_spread", "BLOCK", "DISTRIBUTIONS"]
@@ -160,8 +160,7 @@ def _margins(V, gains, samples, nominal):
     for i, (v, G) in enumerate(zip(V, gains)):
         A, B = state_space(float(v), air)
         A1 = -B @ G
-        poles = np.linalg.eigvals(A + A1)  # without delay; within rounding of the axis counts as unstable
-        stable = poles.real.max(axis=-1) < -MARGINAL * np.abs(poles).max(axis=-1)
+        stable = clearly_stable(np.linalg.eigvals(A + A1))  # without delay; on the axis to rounding: unstable
         if stable.any():
             t, w = delay_margin_exact(A[stable], A1)
             tau[i, stable], omega[i, stable] = t, w

@@ -86,7 +86,7 @@ def aerodynamic_matrices(V, params=None):
     v = v[..., None, None]
     with np.errstate(over="ignore", invalid="ignore"):
         Ca, Ka = v * C1, v ** 2 * K1
-    return finite_result(f"aerodynamic_matrices at V up to {float(np.max(v, initial=0)):g} m/s",
+    return finite_result(lambda: f"aerodynamic_matrices at V up to {float(np.max(v, initial=0)):g} m/s",
                          np.broadcast_to(Ma, np.broadcast_shapes(v.shape[:-2], Ma.shape[:-2]) + (2, 2)).copy(),
                          Ca, Ka)
 
@@ -242,7 +242,8 @@ def dynamic_matrix(s, V, params=None, aero="quasi-steady", slope=False):
         Lw = L[:, None] * (v[..., None] * w0 + s[..., None] * w1)[..., None, :]  # L (V w0 + s w1)^T
         D = (Ms + Ma) * S ** 2 + (Cs + W * Cn) * S + Ks + W * c * Lw
         dD = 2 * (Ms + Ma) * S + Cs + W * Cn + W * (dc * (p.b / W) * Lw + c * np.outer(L, w1)) if slope else None
-    where = f"dynamic_matrix at |s| up to {float(np.abs(s).max(initial=0)):g} rad/s, V up to {float(v.max(initial=0)):g} m/s"
+    def where():
+        return f"dynamic_matrix at |s| up to {float(np.abs(s).max(initial=0)):g} rad/s, V up to {float(v.max(initial=0)):g} m/s"
     return finite_result(where, D, dD) if slope else finite_result(where, D)
 
 
@@ -276,7 +277,7 @@ def state_space(V, params=None, aero="quasi-steady"):
     """
     with np.errstate(all="ignore"):
         A, B = _aero(aero)(V, params)
-    return finite_result(f"state_space at V up to {float(np.max(speeds(V), initial=0)):g} m/s", A, B)
+    return finite_result(lambda: f"state_space at V up to {float(np.max(speeds(V), initial=0)):g} m/s", A, B)
 
 
 def eigenvalues(V, params=None, aero="quasi-steady"):

@@ -44,17 +44,7 @@ def newton_root(A0, A1, tau, s, max_iter=30):
 
 
 def _newton_root(A0, A1, tau, s, max_iter=30):
-    eye = np.eye(A0.shape[0])
-    for _ in range(max_iter):
-        e = np.exp(-s * tau)
-        f, (df,) = det_and_derivatives(s * eye - A0 - A1 * e, (eye + tau * A1 * e,))
-        if df == 0:
-            break
-        step = f / df
-        s -= step
-        if abs(step) <= 1e-14 * max(1.0, abs(s)):
-            break
-    return s
+    return complex(_newton_roots(A0, A1, tau, [s], max_iter)[0])
 
 
 def dde_roots(A0, A1, tau, n_roots=None, N=24, polish=True):
@@ -162,7 +152,8 @@ def _verified_roots(A0, A1, tau, N, n_roots):
 
 
 def _newton_roots(A0, A1, tau, s, max_iter=30):
-    """:func:`newton_root` for many starting points at once (inf where a step is not finite)."""
+    """:func:`newton_root` for many starting points at once (inf where a step is not finite:
+    a zero derivative)."""
     eye = np.eye(A0.shape[0])
     s = np.array(s, dtype=complex)
     a = np.arange(s.size)

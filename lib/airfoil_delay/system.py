@@ -15,7 +15,8 @@ import scipy.linalg
 
 from ._validation import finite_array, matrix, square_matrix
 
-__all__ = ["DelaySystem", "DelayMargin", "plant_and_gain", "uncontrollable_mode", "check_stable_without_delay"]
+__all__ = ["DelaySystem", "DelayMargin", "plant_and_gain", "uncontrollable_mode", "check_stable_without_delay",
+           "clearly_stable"]
 
 
 def plant_and_gain(A, B, G):
@@ -62,6 +63,12 @@ def uncontrollable_mode(A, B, unstable_only=False):
 MARGINAL = 1e-12
 
 
+def clearly_stable(poles):
+    """Per case of ``poles`` (..., n): every real part below ``-MARGINAL`` times the largest modulus."""
+    poles = np.asarray(poles)
+    return poles.real.max(axis=-1) < -MARGINAL * np.abs(poles).max(axis=-1)
+
+
 def check_stable_without_delay(poles, where=""):
     """Raise unless every pole of ``A0 + A1`` (the loop at tau = 0) has real part < 0, clearly:
     below ``-MARGINAL`` times the largest pole's modulus (a pole within rounding of the axis
@@ -72,7 +79,7 @@ def check_stable_without_delay(poles, where=""):
     poles = np.asarray(poles)
     abscissa = poles.real.max(axis=-1)
     scale = np.abs(poles).max(axis=-1)
-    bad = abscissa >= -MARGINAL * scale
+    bad = ~clearly_stable(poles)
     if np.any(bad):
         k = np.unravel_index(int(np.argmax(bad)), abscissa.shape)
         case = f"; case {tuple(int(i) for i in k)}" if abscissa.ndim else ""

@@ -41,11 +41,16 @@ def _speed(V):
     return V
 
 
+def _mass(p):
+    """``M = Ms + Ma``, the mass matrix that turns the acceleration command into a load."""
+    return structural_matrices(p)[0] + aerodynamic_parts(p)[0]
+
+
 def _loop_matrices(omega, V, G, params, aero):
     """``D(j omega)`` and ``M (g + j omega f)`` at frequencies ``omega`` (N,)."""
     g, f = _gain(G)
     p = _params(params)
-    M = structural_matrices(p)[0] + aerodynamic_parts(p)[0]
+    M = _mass(p)
     D = dynamic_matrix(1j * omega, V, p, aero)
     return D, M @ (g + 1j * omega[:, None, None] * f)
 
@@ -89,24 +94,19 @@ def delay_free_stable(V, G, params=None, aero="theodorsen", n_omega=20001):
 
     omega = np.concatenate([[0.0], np.geomspace(1e-6 * c, 1e4 * c, n_omega)])
     phi = phase_of(omega)
-    for _ in range(40):  # bisect where the phase turns fast (each pass halves those intervals)
+    while True:  # bisect where the phase turns fast (each pass halves those intervals)
         if np.any(np.abs(phi) == 0):
             raise ValueError("the loop without delay has a root on the imaginary axis")
         fast = np.nonzero(np.abs(np.angle(phi[1:] / phi[:-1])) > math.pi / 8)[0]
         if fast.size == 0:
             break
         if omega.size + fast.size > 2 * 10**6:
-            fast = None
-            break
+            raise ValueError("the phase of det(D + M (g + s f)) cannot be followed on up to 2e6 frequencies")
         lo, hi = omega[fast], omega[fast + 1]
         mid = np.where(lo > 0, np.sqrt(lo * hi), 0.5 * hi)
         omega = np.insert(omega, fast + 1, mid)
         phi = np.insert(phi, fast + 1, phase_of(mid))
-    else:
-        fast = None
-    if fast is None:
-        raise ValueError("the phase of det(D + M (g + s f)) cannot be followed on up to 2e6 frequencies")
-    top = phi[-1] / (np.linalg.det(structural_matrices(p)[0] + aerodynamic_parts(p)[0]) * (1j * omega[-1]) ** 4)
+    top = phi[-1] / (np.linalg.det(_mass(p)) * (1j * omega[-1]) ** 4)
     if abs(np.angle(top)) > 0.1:
         raise ValueError("the s^4 term of det(D + M (g + s f)) does not dominate at the top of the grid: "
                          "the count of unstable roots cannot be certified")
