@@ -25,7 +25,7 @@ import numpy as np
 from SALib.analyze import sobol as sobol_analysis
 from SALib.sample import sobol as sobol_design
 
-from ._progress import progress
+from . import _progress
 from ._validation import finite_array, finite_scalar, integer, matrix, speeds
 from .delay import delay_margin_exact
 from .lqr import LQRWeighting, design_lqr
@@ -255,7 +255,8 @@ class DelayMarginSamples:
                 f"unstable={int(np.sum(self.unstable))})")
 
 
-def sample_delay_margins(V, controller, spread, n, seed=0, client=None, params=None, chunk=65536):
+def sample_delay_margins(V, controller, spread, n, seed=0, client=None, params=None, chunk=65536,
+                         progress=True):
     """tau_c of a controller designed on the nominal airfoil, over n sampled airfoils.
 
     Parameters
@@ -278,6 +279,9 @@ def sample_delay_margins(V, controller, spread, n, seed=0, client=None, params=N
     chunk : int, optional
         Cases per task (rounded up to whole blocks of :data:`BLOCK`); the numbers do not
         depend on it.
+    progress : bool, optional
+        Show a progress line over the chunks when there are several (default); False
+        silences it.
 
     Returns
     -------
@@ -302,6 +306,9 @@ def sample_delay_margins(V, controller, spread, n, seed=0, client=None, params=N
     n = integer("n", n, low=1, high=10**9)
     seed = integer("seed", seed, low=0)
     chunk = integer("chunk", chunk, low=1, high=10**8)
+    if not isinstance(progress, (bool, np.bool_)):
+        raise ValueError(f"progress must be True or False, got {progress!r}")
+    shown = 2 if progress else math.inf   # the fewest chunks that show a progress line
     if client is not None and not all(callable(getattr(client, a, None)) for a in ("map", "scheduler_info")):
         raise ValueError(f"client must be a dask.distributed.Client (or None: in process), got {client!r}")
     spec = _spec(spread, n, nominal)
@@ -311,11 +318,11 @@ def sample_delay_margins(V, controller, spread, n, seed=0, client=None, params=N
     tasks = [list(range(j, min(j + per, n_blocks))) for j in range(0, n_blocks, per)]
     if client is None:
         parts = [_chunk(t, n, seed, spec, nominal, V_list, gains)
-                 for t in progress(tasks, f"tau_c of {n} airfoils", min_items=2)]
+                 for t in _progress.progress(tasks, f"tau_c of {n} airfoils", min_items=shown)]
     else:
         futures = client.map(_chunk, tasks, n=n, seed=seed, spec=spec, nominal=nominal, V=V_list, gains=gains,
                              pure=False)
-        parts = _gather(client, futures, f"tau_c of {n} airfoils")
+        parts = _gather(client, futures, f"tau_c of {n} airfoils", shown)
     samples = {name: np.concatenate([p[0][name] for p in parts]) for name in spec}
     tau = np.concatenate([p[1][0] for p in parts], axis=1)
     omega = np.concatenate([p[1][1] for p in parts], axis=1)
@@ -332,11 +339,11 @@ def sample_delay_margins(V, controller, spread, n, seed=0, client=None, params=N
 POLL, NO_WORKER_GRACE = 2.0, 60.0
 
 
-def _gather(client, futures, what):
+def _gather(client, futures, what, shown=2):
     """The chunks' results in task order; a clear error, never a hang, when the cluster has had no
     worker for :data:`NO_WORKER_GRACE` seconds or its scheduler cannot be reached."""
     parts = []
-    for f in progress(futures, what, min_items=2):
+    for f in _progress.progress(futures, what, min_items=shown):
         idle = 0.0
         while True:
             try:
