@@ -48,7 +48,7 @@ def row_label(meta, row):
     return ", ".join(f"{k}={text(row[k])}" for k in meta["row_key"])
 
 
-def _entries(kind, value):
+def entries(kind, value):
     """(suffix, number) pairs of one cell, by the column's kind."""
     if kind in ("scalar", "int"):
         yield "", value
@@ -84,7 +84,7 @@ def flatten(meta, rows):
             decimals = spec.get("decimals", 0)
             if decimals == "per row":  # computed rows take the published row's precision
                 decimals = row.get("decimals", 0)
-            for suffix, x in _entries(spec["kind"], row[col]):
+            for suffix, x in entries(spec["kind"], row[col]):
                 key = f"{label} | {col}{suffix}" if label else f"{col}{suffix}"
                 if x is None:  # JSON null: an unweighted maximum (vector) or no value
                     x = math.inf if spec["kind"] == "vector" else math.nan

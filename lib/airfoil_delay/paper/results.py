@@ -19,6 +19,7 @@ from ..hybrid import critical_delay_hybrid, grid_ranges
 from ..lqr import join_gain
 from ..model import state_space
 from ..parameters import AirfoilParameters
+from . import export
 from .grid import PRINTING, STEP_SPREAD, read_on_lattice
 from .paths import output_dir, relative, write_atomic
 from .published import load_table
@@ -251,6 +252,16 @@ class Result:
 
     def _repr_html_(self):
         return self.html()
+
+    def to_pandas(self):
+        """The rows as a pandas DataFrame: one column per quantity with its unit, and in the
+        paper's setting the published value and the class of each comparison beside it
+        (:func:`airfoil_delay.paper.export.to_pandas`)."""
+        return export.to_pandas(self)
+
+    def to_csv(self, path=None):
+        """:meth:`to_pandas` as CSV, written to ``path`` (atomically), or returned as text."""
+        return export.to_csv(self, path)
 
     def _repr_pretty_(self, printer, cycle):
         printer.text(self.render())
