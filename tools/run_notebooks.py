@@ -39,9 +39,11 @@ KERNEL_ARGUMENTS = ["--IPKernelApp.log_level=CRITICAL"]
 
 
 def strip_run_metadata(path):
-    """Remove papermill's per-run metadata (timestamps, durations) from a notebook."""
+    """Remove papermill's per-run metadata (timestamps, durations) from a notebook, and the
+    state of its widgets (a live kernel's, of no use stored: the explorer is rerun to be used)."""
     nb = nbformat.read(path, as_version=4)
     nb.metadata.pop("papermill", None)
+    nb.metadata.pop("widgets", None)
     for cell in nb.cells:
         cell.metadata.pop("papermill", None)
         cell.metadata.pop("execution", None)

@@ -3,14 +3,14 @@
 Every figure, table, supplement and extension is declared once, in the module of
 its section (:mod:`~airfoil_delay.paper.section2`, ``section4_1``, ``section4_2``,
 ``section4_3``, :mod:`~airfoil_delay.paper.supplements`,
-:mod:`~airfoil_delay.paper.extensions`, ``extensions_dispersion``); this module gathers them in notebook order.
+:mod:`~airfoil_delay.paper.extensions`, ``extensions_dispersion``, ``explorer``); this module gathers them in notebook order.
 Tests, the report and the README take the list of items from here.
 """
 import ast
 import functools
 import json
 
-from . import extensions, extensions_dispersion, section2, section4_1, section4_2, section4_3, settings, supplements
+from . import explorer, extensions, extensions_dispersion, section2, section4_1, section4_2, section4_3, settings, supplements
 from . import items as items_module
 from .items import Run
 from .paths import project_root
@@ -23,7 +23,7 @@ __all__ = ["ITEMS", "RESULTS", "item", "items", "run", "parameters", "reproduce"
 #: Every item, by id, in notebook order.
 ITEMS = {i.id: i for i in sorted([*section2.ITEMS, *section4_1.ITEMS, *section4_2.ITEMS,
                                   *section4_3.ITEMS, *supplements.ITEMS, *extensions.ITEMS,
-                                  *extensions_dispersion.ITEMS],
+                                  *extensions_dispersion.ITEMS, *explorer.ITEMS],
                                  key=lambda i: i.number)}
 
 #: Every set of published rows, by result id: ``{result id: (Item, Rows)}``.

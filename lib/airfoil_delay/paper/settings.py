@@ -92,6 +92,7 @@ PARAMETERS = {
     "starts": Parameter("int", 1, 10**5, unit="random starts of the placement"),
     "t_end": Parameter("real", 0.0, 1e3, open=True, unit="end of the response, s"),
     "tables": Parameter("choices", choices=("table3", "table6", "table9", "table11")),
+    "tau": Parameter("real", 0.0, 1e3, unit="loop delay, s"),
     "tau_max": Parameter("real", 0.0, 1e3, open=True, unit="top of the delay axis, s"),
     "weighting": Parameter("weighting"),
 }
