@@ -2,6 +2,7 @@
 from pathlib import Path
 
 import numpy as np
+import pytest
 from airfoil_delay.paper import figures
 
 
@@ -45,3 +46,26 @@ def test_the_paper_figures_have_their_pdf():
     root = Path(__file__).resolve().parents[1] / "figures"
     pngs = sorted(p.stem for p in root.glob("*.png"))
     assert pngs and pngs == sorted(p.stem for p in root.glob("*.pdf"))
+
+
+def test_the_layout_check_sees_overlaps_and_text_outside_its_axes(tmp_path, monkeypatch):
+    """Every saved figure goes through layout_problems; it finds what a reader would see garbled."""
+    assert figures.layout_problems(_figure([1.0, 2.0, 3.0])) == []
+    fig = _figure([1.0, 2.0, 3.0])
+    ax = fig.axes[0]
+    ax.annotate("a label", (1.0, 2.0))
+    ax.annotate("another label", (1.0, 2.0))
+    ax.text(2.3, 2.0, "far out")                          # past the right end of the x axis
+    problems = figures.layout_problems(fig)
+    assert any("'a label' overlaps" in p and "'another label'" in p for p in problems), problems
+    assert any("'far out' leaves its axes" in p for p in problems), problems
+    ax.legend(["data"], loc="center")
+    ax.annotate("under the legend", (1.0, 2.0), xytext=(0.5, 0.5), textcoords="axes fraction", ha="center")
+    assert any("legend" in p and "under the legend" in p for p in figures.layout_problems(fig))
+    monkeypatch.setattr(figures, "output_dir", lambda *a, **k: tmp_path)
+    monkeypatch.setattr(figures, "relative", lambda p: p.name)
+    with pytest.raises(ValueError, match="figure demo: .*overlaps"):
+        figures.save(fig, "demo")                         # the paper's figures must be clean
+    assert not list(tmp_path.iterdir())
+    with pytest.warns(UserWarning, match="overlaps"):
+        figures.save(fig, "demo", paper_setting=False)   # another setting: said, and saved

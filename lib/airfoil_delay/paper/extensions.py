@@ -7,6 +7,7 @@ paper's items, and it is not counted among the paper's results.
 import dataclasses
 
 import numpy as np
+from matplotlib.lines import Line2D
 
 from ..delay import delay_margin_exact, frequency_sweep
 from ..families import placement_families
@@ -102,8 +103,9 @@ def _methods_table(run):
 def _methods_figure(run):
     data = run.data
     with figures.style():
-        fig, ax = figures.new_figure(ncols=2, width=7.0, height=2.8)
+        fig, ax = figures.new_figure(ncols=2, width=7.0, height=3.1)
         a, b = ax[0]
+        fig.suptitle(f"LQR ({figures.weighting_label(run.values['weighting'])}) at each speed", fontsize=9)
         for k, marker in zip(METHODS, ("-", "o", "+")):
             a.plot(data.speeds, data.tau_c(k), marker, ms=4, label=k, fillstyle="none")
         a.set_xlabel("V (m/s)")
@@ -201,21 +203,27 @@ def _flutter_literature(run):
 def _flutter_figure(run):
     data = run.data
     with figures.style():
-        fig, ax = figures.new_figure(ncols=2, width=7.0, height=2.9)
+        fig, ax = figures.new_figure(ncols=2, width=7.5, height=3.3)
         a, b = ax[0]
         for aero, (ls, label, _) in AERO_STYLE.items():
             r = data.roots[aero]
+            V_f, omega_f = data.flutter[aero][:2]
             for m, color in ((0, "C0"), (1, "C3")):
-                a.plot(data.speeds, r[:, m].real, ls, color=color, label=label if m == 0 else None)
+                a.plot(data.speeds, r[:, m].real, ls, color=color)
                 b.plot(data.speeds, r[:, m].imag, ls, color=color)
-            a.plot(*data.flutter[aero][:1], 0.0, "k|", ms=8)
+            a.plot(V_f, 0.0, "k|", ms=8)
+            a.plot([], [], ls, color="0.3", label=f"{label}: $V_f$ = {V_f:.2f} m/s, $\\omega_f$ = {omega_f:.2f} rad/s")
         a.axhline(0.0, color="black", lw=0.8)
-        a.set_xlabel("V (m/s)")
+        a.set_xlabel("flow speed V (m/s)")
         a.set_ylabel(r"Re $\lambda$ (1/s)")
-        a.legend(fontsize=7)
-        b.set_xlabel("V (m/s)")
+        a.set_title(r"(a) real parts ($|$: $V_f$)")
+        b.set_xlabel("flow speed V (m/s)")
         b.set_ylabel(r"Im $\lambda$ (rad/s)")
-        b.set_title("modes I (blue) and II (red); the marks: V_f", fontsize=8)
+        b.set_title("(b) angular frequencies")
+        handles, labels = a.get_legend_handles_labels()
+        handles += [Line2D([], [], color="C0"), Line2D([], [], color="C3")]
+        labels += ["mode I", "mode II"]
+        fig.legend(handles, labels, loc="outside lower center", ncols=2, fontsize=7)
     return fig
 
 
@@ -303,20 +311,21 @@ def _margins_summary(run):
 def _response_figure(run):
     data = run.data
     with figures.style():
-        fig, ax = figures.new_figure(ncols=2, width=7.0, height=2.8)
-        for a, (f, sim) in zip(ax[0], data.responses.items()):
-            figures.response_panel(a, sim, f"Jones plant, V = {data.V_families:g} m/s: tau = {f:.2f} tau_c "
-                                           f"({sim.tau * 1e3:.2f} ms)")
-            a.title.set_fontsize(8)
-        ax[0, 0].legend(loc="upper right", fontsize=7)
+        fig, ax = figures.new_figure(ncols=2, width=7.5, height=3.1)
+        for a, (f, sim), tag in zip(ax[0], data.responses.items(), "ab"):
+            figures.response_panel(a, sim, rf"({tag}) $\tau$ = {f:.2f} $\tau_c$ ({sim.tau * 1e3:.2f} ms)")
+        fig.suptitle(f"the LQR controller of Table 4 on the Jones plant, V = {data.V_families:g} m/s", fontsize=9)
+        fig.legend(*ax[0, 0].get_legend_handles_labels(), loc="outside lower center", ncols=2, fontsize=7)
     return fig
 
 
 def _margins_figure(run):
     data = run.data
     with figures.style():
-        fig, ax = figures.new_figure(ncols=2, width=7.0, height=2.9)
+        fig, ax = figures.new_figure(ncols=2, width=7.0, height=3.2)
         a, b = ax[0]
+        fig.suptitle(f"LQR ({figures.weighting_label(run.values['weighting'])}) designed with C = 1, "
+                     "on each aerodynamic model", fontsize=9)
         for aero, (ls, label, color) in AERO_STYLE.items():
             a.plot(data.speeds, data.tau_c(aero), ls, color=color, label=label)
             b.plot(data.speeds, 100 * (data.ratio(aero) - 1.0), ls, color=color)

@@ -166,8 +166,14 @@ def _lqr_figure(run):
     d = run.data
     s = d.at
     with figures.style():
-        fig, ax = figures.new_figure(ncols=2, nrows=2, width=7.0, height=5.4)
+        fig, ax = figures.new_figure(ncols=2, nrows=2, width=7.5, height=6.0)
         (a, b), (c, e) = ax
+        fig.suptitle(f"LQR ({figures.weighting_label(run.values['weighting'])}) designed on the nominal airfoil; "
+                     f"{figures.spread_label(run.values['spread'])}", fontsize=8)
+        a.set_title(f"(a) {s.n} airfoils at V = {s.V:g} m/s")
+        b.set_title(f"(b) probability of flutter at V = {s.V:g} m/s")
+        c.set_title(f"(c) {d.over.n} airfoils per speed")
+        e.set_title(f"(d) Sobol indices at V = {s.V:g} m/s ({d.sobol.n} margins)")
         a.hist(s.tau_c, bins=40, color="C0", alpha=0.7)
         a.axvline(d.nominal, color="black", lw=1.0, label="nominal airfoil")
         a.set_xlabel(r"$\tau_c$ (s)")
@@ -185,14 +191,14 @@ def _lqr_figure(run):
         c.fill_between(d.over.V, q[0], q[2], color="C1", alpha=0.3, lw=0, label="5-95 %")
         c.plot(d.over.V, q[1], color="C1", label="median")
         c.plot(d.over.V, d.nominal_over, "k--", lw=1.0, label="nominal airfoil")
-        c.set_xlabel("V (m/s)")
+        c.set_xlabel("flow speed V (m/s)")
         c.set_ylabel(r"$\tau_c$ (s)")
         c.legend(fontsize=7)
         si = d.sobol
         x = np.arange(len(si.names))
         e.bar(x - 0.2, si.S1, 0.4, yerr=si.S1_conf, label="first order", color="C2")
         e.bar(x + 0.2, si.ST, 0.4, yerr=si.ST_conf, label="total", color="C3")
-        e.set_xticks(x, si.names, fontsize=7)
+        e.set_xticks(x, [figures.PARAMETER_LABELS.get(name, name) for name in si.names], fontsize=8)
         e.set_ylabel("Sobol index")
         e.set_xlabel("input")
         e.legend(fontsize=7, loc="upper left")
@@ -244,12 +250,17 @@ def _families_summary(run):
 def _families_figure(run):
     d = run.data
     with figures.style():
-        fig, ax = figures.new_figure(ncols=2, width=7.0, height=2.9)
+        fig, ax = figures.new_figure(ncols=2, width=7.5, height=3.3)
         a, b = ax[0]
+        n = next(iter(d.samples.values())).n
+        fig.suptitle(f"pole-placement families at V = {d.V:g} m/s, $\\gamma$ = {run.values['gamma']:g}: {n} airfoils, "
+                     f"{figures.spread_label(run.values['spread'])}", fontsize=8)
+        a.set_title("(a) margin relative to the nominal airfoil's")
+        b.set_title("(b) probability of flutter (dashed: nominal)")
         for (sign, s), color in zip(d.samples.items(), ("C0", "C3")):
-            a.hist(s.tau_c / d.nominal[sign], bins=40, color=color, alpha=0.5, label=f"family V{sign}")
+            a.hist(s.tau_c / d.nominal[sign], bins=40, color=color, alpha=0.5, label=f"family V{sign.replace('-', '−')}")
             t = np.sort(s.tau_c)
-            b.plot(t, np.arange(1, t.size + 1) / t.size, color=color, label=f"family V{sign}")
+            b.plot(t, np.arange(1, t.size + 1) / t.size, color=color, label=f"family V{sign.replace('-', '−')}")
             b.axvline(d.nominal[sign], color=color, lw=0.8, ls="--")
         a.set_xlabel(r"$\tau_c / \tau_c^{\rm nominal}$")
         a.set_ylabel("airfoils")

@@ -5,6 +5,7 @@ through pyplot, so they need no display and leave no global state. PNGs are
 written without a software/date stamp, so that rerunning gives identical files.
 """
 import hashlib
+import warnings
 
 import matplotlib
 import numpy as np
@@ -32,7 +33,7 @@ def style():
 
 def new_figure(ncols=1, nrows=1, width=7.0, height=3.0):
     """A Figure with its Agg canvas and a grid of axes (call inside :func:`style`)."""
-    fig = Figure(figsize=(width, height), layout="constrained")
+    fig = Figure(figsize=(width, height), dpi=_STYLE["savefig.dpi"], layout="constrained")  # savefig() by hand too
     FigureCanvasAgg(fig)
     return fig, fig.subplots(nrows, ncols, squeeze=False)
 
@@ -75,6 +76,109 @@ def fingerprint(fig, digits=4):
     return h.hexdigest()[:12]
 
 
+def weighting_label(weighting):
+    """How a figure names an LQR weighting: a Table 7 case, or the mapping's own name."""
+    if not isinstance(weighting, dict):
+        return f"Table 7 case {weighting}"
+    if "name" in weighting:
+        return str(weighting["name"])
+    if "y_max" in weighting:
+        return "y_max = [" + ", ".join(f"{v:g}" for v in weighting["y_max"]) + "]"
+    return "own Q, R"
+
+
+#: Table 1's fields as the paper writes them (figures label inputs with these, not code names).
+PARAMETER_LABELS = {"s_p": "$s_p$", "m": "$m$", "a_bar": r"$\bar a$", "b": "$b$", "k_alpha": r"$k_\alpha$",
+                    "k_h": "$k_h$", "c_alpha": r"$c_\alpha$", "c_h": "$c_h$", "rho_a": r"$\rho_a$",
+                    "I_cg": r"$I_{cg}$", "x_cg": r"$x_{cg}$"}
+
+
+def spread_label(spread):
+    """``{field: (distribution, width)}`` in words: ``"$m$, $b$ uniform ±5 %; $k_h$ normal σ = 2 %"``."""
+    groups = {}
+    for field, (kind, width) in spread.items():
+        groups.setdefault((kind, width), []).append(PARAMETER_LABELS.get(field, field))
+    parts = []
+    for (kind, width), fields in groups.items():
+        if kind == "uniform":
+            parts.append(f"{', '.join(fields)} uniform ±{100 * width:g} %")
+        elif kind == "normal":
+            parts.append(f"{', '.join(fields)} normal, σ = {100 * width:g} %")
+        else:
+            parts.append(f"{', '.join(fields)} {kind}")
+    return "; ".join(parts)
+
+
+def _boxes(fig, renderer):
+    """``(what, bbox, container)`` of every visible text box of ``fig``: titles, axis and
+    tick labels and figure texts must stay in the figure; texts, annotations and legends
+    drawn in an axes must stay in that axes."""
+    def visible(t):
+        return t.get_visible() and t.get_text().strip()
+
+    out = []
+    figure = fig.bbox
+    for legend in fig.legends:
+        out.append(("figure legend", legend.get_window_extent(renderer), figure))
+    for t in fig.texts:
+        if visible(t) and t is not fig._suptitle:
+            out.append((f"figure text {t.get_text()!r}", t.get_window_extent(renderer), figure))
+    if fig._suptitle is not None and visible(fig._suptitle):
+        out.append(("suptitle", fig._suptitle.get_window_extent(renderer), figure))
+    for i, ax in enumerate(fig.axes):
+        inside = ax.get_window_extent(renderer)
+        name = f"axes {i} ({ax.get_title() or 'untitled'})"
+        for t in (ax.title, ax._left_title, ax._right_title, ax.xaxis.label, ax.yaxis.label):
+            if visible(t):
+                out.append((f"{name}: label {t.get_text()!r}", t.get_window_extent(renderer), figure))
+        for axis in (ax.xaxis, ax.yaxis):
+            lo, hi = sorted(axis.get_view_interval())
+            pad = 1e-9 * max(abs(lo), abs(hi), 1e-300)
+            for tick in [*axis.get_major_ticks(), *axis.get_minor_ticks()]:
+                if not lo - pad <= tick.get_loc() <= hi + pad:   # not drawn: outside the view
+                    continue
+                for t in (tick.label1, tick.label2):
+                    if visible(t):
+                        out.append((f"{name}: tick {t.get_text()!r}", t.get_window_extent(renderer), figure))
+        for t in ax.texts:
+            if visible(t) and (not hasattr(t, "get_annotation_clip") or t.get_annotation_clip() is not False):
+                out.append((f"{name}: text {t.get_text()!r}", t.get_window_extent(renderer), inside))
+        legend = ax.get_legend()
+        if legend is not None and legend.get_visible():
+            out.append((f"{name}: legend", legend.get_window_extent(renderer), inside))
+    return out
+
+
+def layout_problems(fig, tolerance=1.0):
+    """What a reader would see garbled: text boxes (titles, labels, tick labels, annotations,
+    legends) that overlap one another, or that leave their axes (texts drawn in it) or the
+    figure, as measured by matplotlib's renderer. ``tolerance`` in pixels.
+
+    Examples
+    --------
+    >>> with style():
+    ...     fig, ((ax,),) = new_figure()
+    ...     _ = ax.annotate("one", (0.5, 0.5)), ax.annotate("one too", (0.5, 0.5))
+    >>> layout_problems(fig)
+    ["axes 0 (untitled): text 'one' overlaps axes 0 (untitled): text 'one too'"]
+    """
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    boxes = _boxes(fig, renderer)
+    problems = []
+    for what, box, container in boxes:
+        if (box.x0 < container.x0 - tolerance or box.y0 < container.y0 - tolerance
+                or box.x1 > container.x1 + tolerance or box.y1 > container.y1 + tolerance):
+            problems.append(f"{what} leaves its {'figure' if container is fig.bbox else 'axes'}")
+    for i, (a, box_a, _) in enumerate(boxes):
+        for b, box_b, _ in boxes[i + 1:]:
+            w = min(box_a.x1, box_b.x1) - max(box_a.x0, box_b.x0)
+            h = min(box_a.y1, box_b.y1) - max(box_a.y0, box_b.y0)
+            if w > tolerance and h > tolerance:
+                problems.append(f"{a} overlaps {b}")
+    return problems
+
+
 #: No software or date stamp, so that a rerun writes the same bytes.
 PNG_METADATA = {"Software": None}
 PDF_METADATA = {"Creator": None, "Producer": None, "CreationDate": None}
@@ -91,7 +195,19 @@ def save(fig, name, paper_setting=True, setting=None, folder=None):
     -------
     SavedFigure
         The path written, relative to the project root (a str), with ``.fingerprint``.
+
+    Raises
+    ------
+    ValueError
+        In the paper's setting, when the figure's text boxes overlap or leave their axes
+        (:func:`layout_problems`): every figure of ``make figures`` and ``make test`` is checked
+        (in another setting it is a warning).
     """
+    problems = layout_problems(fig)
+    if problems and paper_setting:
+        raise ValueError(f"figure {name}: " + "; ".join(problems))
+    if problems:
+        warnings.warn(f"figure {name}: " + "; ".join(problems), stacklevel=2)
     path = output_dir("figures", paper_setting, {"figure": name, **(setting or {})}, folder) / f"{name}.png"
     with matplotlib.rc_context(_STYLE):
         for target, metadata in ((path, PNG_METADATA), (path.with_suffix(".pdf"), PDF_METADATA)):
@@ -130,8 +246,12 @@ def _fig2(branches, V_f, omega_f, published):
         _stability_dots(ax_re, branches.V, lam.real, lam.real)
         _stability_dots(ax_im, branches.V, lam.imag, lam.real)
         k = int(np.argmin(np.abs(branches.V - branches.V[-1] * 0.92)))
+        # beside the curve on the side it leaves free: above-left of a rising one, below-left of
+        # a falling one
+        rising = lam.imag[k] >= lam.imag[max(k - 5, 0)]
         ax_im.annotate(name, (branches.V[k], lam.imag[k]), textcoords="offset points",
-                       xytext=(0, 6), ha="center", fontsize=8)
+                       xytext=(-6, 6 if rising else -6), ha="right", va="bottom" if rising else "top",
+                       fontsize=8)
     for ax in (ax_re, ax_im):
         ax.axvline(V_f, ls="--", lw=0.8, color="0.4")
         ax.set_xlabel("flow speed V (m/s)")
@@ -159,6 +279,58 @@ def _fig2(branches, V_f, omega_f, published):
 ORDER_COLOURS = {3: "tab:blue", 4: "tab:orange", 5: "tab:purple", 6: "tab:red", 7: "tab:brown"}
 
 
+def _frontier_panel(ax, data, published):
+    """One panel of Figs. 3 and 9: the Taylor branches, the frontier tau(omega) in both
+    readings, the exact primary roots, the predictions, the published points, the exact
+    crossing and the delay-free poles."""
+    for p, (t, w) in data.taylor.items():
+        ax.plot(t, w, ".", ms=1.2, color=ORDER_COLOURS.get(p, "0.5"))
+    if data.tau_phase is not None:  # drawn under the paper's; visible where they differ
+        ax.plot(_break_jumps(data.tau_phase), data.omega, "-", lw=2.0, color="0.8",
+                label=r"$\tau(\omega)$, phase reading")
+    ax.plot(data.tau_frontier, data.omega, "-", lw=1.2, color="black",
+            label=r"$\tau(\omega)$, frequency sweep (paper's reading)")
+    taus_x = data.taus[::4][: data.exact.shape[0]]
+    for k in range(data.exact.shape[1]):
+        branch = data.exact[:, k]
+        if branch[0].imag > 0:
+            ax.plot(taus_x, branch.imag, "-", lw=0.8, color="tab:green",
+                    label="exact primary roots" if k == 0 else None)
+    for p, r in data.predictions.items():
+        if r is not None:
+            ax.plot(r.tau_c, r.omega_c, "+", ms=9, mew=1.5, color=ORDER_COLOURS.get(p, "0.5"))
+    for p, (t, w) in (published or {}).items():
+        ax.plot(t, w, "s", ms=6, mfc="none", mew=1.0, color=ORDER_COLOURS.get(p, "0.5"))
+    ax.plot(data.tau_exact, data.omega_exact, "x", ms=7, color="black", label=r"exact $(\tau_c, \omega_c)$")
+    ax.plot(np.zeros_like(data.omega_0), data.omega_0, "o", mfc="none", color="black")
+    ax.set_xlabel(r"time delay $\tau$ (s)")
+    ax.set_ylabel(r"angular frequency $\omega$ (rad/s)")
+
+
+def _global(ax, data):
+    ax.set_xlim(0, data.taus[-1])
+    ax.set_ylim(0, data.omega[-1])
+
+
+def _zoom(ax, data, zoom=None):
+    tx, wx = data.tau_exact, data.omega_exact
+    zoom = zoom or ((tx * 0.95, tx * 1.04), (wx * 0.96, wx * 1.04))
+    ax.set_xlim(*zoom[0])
+    ax.set_ylim(*zoom[1])
+    ax.ticklabel_format(axis="x", style="plain", useOffset=False)
+    ax.xaxis.set_major_locator(MaxNLocator(4))
+
+
+def _frontier_legend(fig, ax, data, published):
+    for p in data.taylor:  # legend entries at a readable size (the data dots are tiny)
+        ax.plot([], [], ".", ms=5, color=ORDER_COLOURS.get(p, "0.5"), label=f"Taylor order {p}")
+    ax.plot([], [], "+", color="0.3", ms=6, label="hybrid prediction (colour: order)")
+    if published:
+        ax.plot([], [], "s", mfc="none", color="0.3", ms=5, label=r"paper (printed $\tau_c, \omega_c$)")
+    ax.plot([], [], "o", mfc="none", color="black", ms=5, label=r"poles at $\tau = 0$")
+    fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center", ncols=3, fontsize=7)
+
+
 def fig3(data, zoom=None, title=None, published=None):
     """Fig. 3: frontier tau(omega), Taylor branches and predictions, (a) global, (b) zoom.
 
@@ -168,53 +340,39 @@ def fig3(data, zoom=None, title=None, published=None):
     zoom : ((tau_lo, tau_hi), (omega_lo, omega_hi)), optional
         Window of panel (b); by default around the exact crossing.
     title : str, optional
+        Said above both panels (the setting).
     published : dict, optional
         ``{order: (tau_c, omega_c)}`` printed by the paper, drawn as open squares
         labelled "paper".
     """
     with style():
         fig, ((ax_a, ax_b),) = new_figure(ncols=2, width=8.0, height=4.4)
-        tx, wx = data.tau_exact, data.omega_exact
-        if zoom is None:
-            zoom = ((tx * 0.95, tx * 1.04), (wx * 0.96, wx * 1.04))
         for ax in (ax_a, ax_b):
-            for p, (t, w) in data.taylor.items():
-                ax.plot(t, w, ".", ms=1.2, color=ORDER_COLOURS.get(p, "0.5"))
-            if data.tau_phase is not None:  # drawn under the paper's; visible where they differ
-                ax.plot(_break_jumps(data.tau_phase), data.omega, "-", lw=2.0, color="0.8",
-                        label=r"$\tau(\omega)$, phase reading")
-            ax.plot(data.tau_frontier, data.omega, "-", lw=1.2, color="black",
-                    label=r"$\tau(\omega)$, frequency sweep (paper's reading)")
-            taus_x = data.taus[::4][: data.exact.shape[0]]
-            for k in range(data.exact.shape[1]):
-                branch = data.exact[:, k]
-                if branch[0].imag > 0:
-                    ax.plot(taus_x, branch.imag, "-", lw=0.8, color="tab:green",
-                            label="exact primary roots" if k == 0 else None)
-            for p, r in data.predictions.items():
-                if r is not None:
-                    ax.plot(r.tau_c, r.omega_c, "+", ms=9, mew=1.5, color=ORDER_COLOURS.get(p, "0.5"))
-            for p, (t, w) in (published or {}).items():
-                ax.plot(t, w, "s", ms=6, mfc="none", mew=1.0, color=ORDER_COLOURS.get(p, "0.5"))
-            ax.plot(tx, wx, "x", ms=7, color="black", label=r"exact $(\tau_c, \omega_c)$")
-            ax.plot(np.zeros_like(data.omega_0), data.omega_0, "o", mfc="none", color="black")
-            ax.set_xlabel(r"time delay $\tau$ (s)")
-            ax.set_ylabel(r"angular frequency $\omega$ (rad/s)")
-        ax_a.set_xlim(0, data.taus[-1])
-        ax_a.set_ylim(0, data.omega[-1])
-        ax_b.set_xlim(*zoom[0])
-        ax_b.set_ylim(*zoom[1])
-        ax_b.ticklabel_format(axis="x", style="plain", useOffset=False)
-        ax_b.xaxis.set_major_locator(MaxNLocator(4))
-        ax_a.set_title("(a) global view" if title is None else f"(a) {title}")
+            _frontier_panel(ax, data, published)
+        _global(ax_a, data)
+        _zoom(ax_b, data, zoom)
+        ax_a.set_title("(a) global view")
         ax_b.set_title(r"(b) zoom on the detection of $(\tau_c, \omega_c)$")
-        for p in data.taylor:  # legend entries at a readable size (the data dots are tiny)
-            ax_a.plot([], [], ".", ms=5, color=ORDER_COLOURS.get(p, "0.5"), label=f"Taylor order {p}")
-        ax_a.plot([], [], "+", color="0.3", ms=6, label="hybrid prediction (colour: order)")
-        if published:
-            ax_a.plot([], [], "s", mfc="none", color="0.3", ms=5, label=r"paper (printed $\tau_c, \omega_c$)")
-        ax_a.plot([], [], "o", mfc="none", color="black", ms=5, label=r"poles at $\tau = 0$")
-        fig.legend(*ax_a.get_legend_handles_labels(), loc="outside lower center", ncols=3, fontsize=7)
+        if title:
+            fig.suptitle(title, fontsize=9)
+        _frontier_legend(fig, ax_a, data, published)
+    return fig
+
+
+def fig9(plus, minus, published=None, zoom=False, suptitle=None):
+    """Fig. 9: the frontier and Taylor branches of (a) case 30+ and (b) case 30-, as the
+    paper lays them out; ``zoom=True``: both around the exact crossing (an addition).
+    ``published``: ``{"30+": {order: (tau_c, omega_c)}, "30-": ...}`` (Table 9)."""
+    published = published or {}
+    with style():
+        fig, ((ax_a, ax_b),) = new_figure(ncols=2, width=8.0, height=4.4)
+        for ax, data, case, tag in ((ax_a, plus, "30+", "a"), (ax_b, minus, "30-", "b")):
+            _frontier_panel(ax, data, published.get(case))
+            (_zoom if zoom else _global)(ax, data)
+            ax.set_title(f"({tag}) case {case.replace('-', '−')}" + (", zoom (added)" if zoom else ""))
+        if suptitle:
+            fig.suptitle(suptitle, fontsize=9)
+        _frontier_legend(fig, ax_a, plus, published)
     return fig
 
 
@@ -258,6 +416,41 @@ def fig5(data, labels=("mode I", "mode II"), title=None):
     return fig
 
 
+def fig10(plus, minus, setting=None):
+    """Fig. 10: (a) mode I and (b) mode II in the complex plane as tau goes 0 -> tau_max, for
+    the two placement cases (30+ as circles, 30- as squares; green stable, red unstable, as in
+    the paper); the exact roots of Eq. (24) drawn beside (an addition), open marker at tau = 0,
+    filled at tau_max; ``setting``: what was run, said above the panels."""
+    with style():
+        fig, ((ax_a, ax_b),) = new_figure(ncols=2, width=8.5, height=4.2)
+        for k, ax in enumerate((ax_a, ax_b)):
+            for data, case, marker, ls in ((plus, "30+", "o", "-"), (minus, "30−", "s", "--")):
+                lam = data.taylor[:, k]
+                stable = lam.real < 0
+                ax.plot(lam.real[stable], lam.imag[stable], marker, ms=2.5, mfc="none", mew=0.6, color=STABLE)
+                ax.plot(lam.real[~stable], lam.imag[~stable], marker, ms=2.5, mfc="none", mew=0.6, color=UNSTABLE)
+                ax.plot(data.exact[:, k].real, data.exact[:, k].imag, ls, lw=0.7, color="black")
+                ax.plot(lam.real[0], lam.imag[0], marker, mfc="none", color="black", ms=8)
+                ax.plot(lam.real[-1], lam.imag[-1], marker, color="black", ms=6)
+            ax.axvline(0.0, lw=0.8, color="0.2")
+            ax.set_xlabel(r"real part $\Re(\lambda)$ (1/s)")
+            ax.set_ylabel(r"imaginary part $\Im(\lambda)$ (rad/s)")
+            ax.set_title(f"({'ab'[k]}) mode {'I' * (k + 1)}")
+        taus = plus.taus
+        handles = [Line2D([], [], ls="none", marker="o", mfc="none", color="0.3"),
+                   Line2D([], [], ls="none", marker="s", mfc="none", color="0.3"),
+                   Line2D([], [], ls="none", marker="o", mfc="none", mew=0.8, color=STABLE),
+                   Line2D([], [], ls="none", marker="o", mfc="none", mew=0.8, color=UNSTABLE),
+                   Line2D([], [], ls="-", lw=0.7, color="black"),
+                   Line2D([], [], ls="--", lw=0.7, color="black")]
+        labels = ["case 30+", "case 30−", f"stable (Taylor order {plus.order})", "unstable",
+                  "exact roots, 30+ (added)", "exact roots, 30− (added)"]
+        fig.legend(handles, labels, loc="outside lower center", ncols=6, fontsize=7)
+        fig.suptitle((f"{setting}: " if setting else "")
+                     + rf"$\tau$ from 0 (large open marker) to {taus[-1]:g} s (large filled marker)", fontsize=9)
+    return fig
+
+
 CASE_COLOURS = {1: "tab:blue", 2: "tab:orange", 3: "tab:green", 4: "tab:purple"}
 
 
@@ -265,47 +458,58 @@ def fig6(data, published=None):
     """Fig. 6: (a) LQR poles over V for each weighting, (b) (tau_c, omega_c) over V.
 
     ``published``: ``{"poles": complex poles, "tau": ..., "omega": ...}`` that the paper
-    tabulates for case 1 (Tables 5 and 6), drawn as black x labelled "paper".
+    tabulates for case 1 (Tables 5 and 6), drawn as open black squares labelled "paper",
+    under the computed "+". The first and the last speed of each case are marked (open circle,
+    filled triangle); the hybrid prediction farthest from the exact margin is named.
     """
     with style():
-        fig, ((ax_a, ax_b),) = new_figure(ncols=2, width=8.5, height=4.4)
+        fig, ((ax_a, ax_b),) = new_figure(ncols=2, width=8.5, height=4.6)
+        first, last = f"{data.speeds[0]:g}", f"{data.speeds[-1]:g}"
+        if published:
+            p = np.asarray(published["poles"])
+            ax_a.plot(p.real, p.imag, "s", ms=5, mfc="none", mew=0.6, color=PUBLISHED, zorder=1,
+                      label="paper (case 1: Tables 5, 6)")
+            ax_b.plot(published["tau"], published["omega"], "s", ms=5, mfc="none", mew=0.6,
+                      color=PUBLISHED, zorder=1)
+        worst = (0.0, None)
         for case in data.cases:
             col = CASE_COLOURS.get(case, "0.5")
             for k in range(2):
                 lam = data.poles[case][:, k]
-                ax_a.plot(lam.real, lam.imag, "+", ms=4, color=col, label=f"case {case}" if k == 0 else None)
-                for z, tag in ((lam[0], "I"), (lam[-1], "F")):
-                    ax_a.annotate(tag, (z.real, z.imag), fontsize=6, color=col,
-                                  textcoords="offset points", xytext=(2, 2))
+                ax_a.plot(lam.real, lam.imag, "+", ms=4, color=col, zorder=3, label=f"case {case}" if k == 0 else None)
+                ax_a.plot(lam.real[0], lam.imag[0], "o", ms=6, mfc="none", color=col, zorder=3)
+                ax_a.plot(lam.real[-1], lam.imag[-1], "^", ms=5, color=col, zorder=3)
             h, x = data.hybrid[case], data.exact[case]
-            ax_b.plot(h[:, 0], h[:, 1], "+", ms=5, color=col, label=f"case {case}, hybrid")
-            ax_b.plot(x[:, 0], x[:, 1], "-", lw=0.8, color=col)
-            for row, tag in ((h[0], "I"), (h[-1], "F")):
-                ax_b.annotate(tag, (row[0], row[1]), fontsize=6, color=col,
-                              textcoords="offset points", xytext=(2, 2))
+            ax_b.plot(h[:, 0], h[:, 1], "+", ms=5, color=col, zorder=3)
+            ax_b.plot(x[:, 0], x[:, 1], "-", lw=0.8, color=col, zorder=2)
+            ax_b.plot(h[0, 0], h[0, 1], "o", ms=6, mfc="none", color=col, zorder=3)
+            ax_b.plot(h[-1, 0], h[-1, 1], "^", ms=5, color=col, zorder=3)
+            gap = np.abs(h[:, 0] - x[:, 0]) / x[:, 0]
+            if np.any(np.isfinite(gap)) and np.nanmax(gap) > worst[0]:
+                i = int(np.nanargmax(gap))
+                worst = (float(gap[i]), (case, i, h[i]))
         for k in range(2):
             u = data.uncontrolled[:, k]
-            ax_a.plot(u.real, u.imag, "o", ms=3, mfc="none", color=UNSTABLE,
+            ax_a.plot(u.real, u.imag, "o", ms=3, mfc="none", color=UNSTABLE, zorder=2,
                       label="uncontrolled" if k == 0 else None)
+        if worst[1] is not None:
+            case, i, (tau, omega) = worst[1]
+            order = f"order {data.orders[case][i]}, " if data.orders else ""
+            ax_b.annotate(f"case {case}, V = {data.speeds[i]:g} m/s: hybrid ({order}"
+                          f"{100 * worst[0]:.1f} %\nfrom the exact)", (tau, omega), xytext=(0.04, 0.05),
+                          textcoords="axes fraction", ha="left", va="bottom", fontsize=7,
+                          arrowprops={"arrowstyle": "-", "lw": 0.6, "color": "0.3"})
         ax_a.axvline(0.0, lw=0.8, color="0.2")
-        ax_a.set_xlabel(r"real part (1/s)")
-        ax_a.set_ylabel(r"imaginary part (rad/s)")
-        ax_a.set_title(f"(a) poles, V = {data.speeds[0]:g}-{data.speeds[-1]:g} m/s")
-        if published:
-            p = np.asarray(published["poles"])
-            ax_a.plot(p.real, p.imag, "x", ms=3, mew=0.6, color=PUBLISHED, label="paper, Table 5 (case 1)")
-            ax_b.plot(published["tau"], published["omega"], "x", ms=3, mew=0.6, color=PUBLISHED,
-                      label="paper, Table 6 (case 1)")
-        ax_b.plot([], [], "-", color="0.3", lw=0.8, label="exact (lines)")
-        ax_b.plot([], [], " ", label=f"I, F: first and last speed ({data.speeds[0]:g}, {data.speeds[-1]:g} m/s)")
+        ax_a.set_xlabel(r"real part $\Re(\lambda)$ (1/s)")
+        ax_a.set_ylabel(r"imaginary part $\Im(\lambda)$ (rad/s)")
+        ax_a.set_title(f"(a) poles, V = {first}-{last} m/s")
         ax_b.set_xlabel(r"critical time delay $\tau_c$ (s)")
         ax_b.set_ylabel(r"angular frequency $\omega_c$ (rad/s)")
-        ax_b.set_title(r"(b) $(\tau_c, \omega_c)$")
-        handles, labels = [], []  # one legend below both panels, off the data
-        for ax in (ax_a, ax_b):
-            for h, label in zip(*ax.get_legend_handles_labels()):
-                handles.append(h)
-                labels.append(label)
+        ax_b.set_title(r"(b) $(\tau_c, \omega_c)$: hybrid (+), exact (lines)")
+        handles, labels = ax_a.get_legend_handles_labels()   # one legend below both panels
+        handles += [Line2D([], [], ls="none", marker="o", mfc="none", color="0.3"),
+                    Line2D([], [], ls="none", marker="^", color="0.3")]
+        labels += [f"first speed, {first} m/s", f"last speed, {last} m/s"]
         fig.legend(handles, labels, loc="outside lower center", ncols=4, fontsize=7)
     return fig
 
@@ -332,9 +536,9 @@ def response(sim, title=None):
     2
     """
     with style():
-        fig, axes = new_figure(ncols=1 if sim.u is None else 2, width=7.0, height=2.8)
-        response_panel(axes[0, 0], sim, title or f"tau = {sim.tau:.5f} s")
-        axes[0, 0].legend(loc="upper right", fontsize=7)
+        fig, axes = new_figure(ncols=1 if sim.u is None else 2, width=7.0, height=3.1)
+        response_panel(axes[0, 0], sim, title or rf"$\tau$ = {sim.tau:.5f} s")
+        handles, labels = axes[0, 0].get_legend_handles_labels()
         if sim.u is not None:
             ax = axes[0, 1]
             for j in range(sim.u.shape[1]):
@@ -342,7 +546,11 @@ def response(sim, title=None):
             ax.set_xlabel("time t (s)")
             ax.set_ylabel("control effort u (acceleration units)")
             ax.set_title(r"$u(t) = -G\,y(t - \tau)$")
-            ax.legend(loc="upper right", fontsize=7)
+            for h, label in zip(*ax.get_legend_handles_labels()):
+                handles.append(h)
+                labels.append(label)
+        # below the panels, off the data (a growing response peaks at the end, where a legend sits)
+        fig.legend(handles, labels, loc="outside lower center", ncols=len(labels), fontsize=7)
     return fig
 
 
@@ -372,16 +580,19 @@ def _fig4_panels(ax_a, ax_b, data, names, published=None):
         ax.title.set_fontsize(7)
 
 
-def fig11(plus, minus, published=None):
+def fig11(plus, minus, published=None, suptitle=None):
     """Fig. 11: (a, b) case 30+ and (c, d) case 30-, below and above tau_c.
 
-    ``published``: ``{"+": omega, "-": omega}``, the frequencies the paper quotes (rad/s).
+    ``published``: ``{"+": omega, "-": omega}``, the frequencies the paper quotes (rad/s);
+    ``suptitle``: what was run (the speed, which gains).
     """
     published = published or {}
     with style():
-        fig, ((a, b), (c, d)) = new_figure(ncols=2, nrows=2, width=8.0, height=7.0)
+        fig, ((a, b), (c, d)) = new_figure(ncols=2, nrows=2, width=8.0, height=7.2)
         _fig4_panels(a, b, plus, ("(a) 30+", "(b) 30+"), published.get("+"))
-        _fig4_panels(c, d, minus, ("(c) 30-", "(d) 30-"), published.get("-"))
+        _fig4_panels(c, d, minus, ("(c) 30−", "(d) 30−"), published.get("-"))
+        if suptitle:
+            fig.suptitle(suptitle, fontsize=9)
         fig.legend(*a.get_legend_handles_labels(), loc="outside lower center", ncols=2, fontsize=7)
     return fig
 
@@ -389,15 +600,17 @@ def fig11(plus, minus, published=None):
 GROUP_COLOURS = {1: "tab:red", -1: "tab:blue"}
 
 
-def fig7(data, published=None):
+def fig7(data, published=None, suptitle=None):
     """Fig. 7: tau_c and Delta omega_c for the perturbed placements, (a) as computed
     with numpy's SVD bases, (b) with the bases randomly rotated."""
     with style():
-        fig, ((ax_a, ax_b),) = new_figure(ncols=2, width=8.0, height=3.4)
+        fig, ((ax_a, ax_b),) = new_figure(ncols=2, width=8.0, height=3.6)
+        if suptitle:
+            fig.suptitle(suptitle, fontsize=9)
         for ax, kind, title in ((ax_a, "deterministic", "(a) SVD bases as returned"),
                                 (ax_b, "rotated", "(b) SVD bases randomly rotated")):
             g = data.groups(kind)
-            for sign, name in ((1, r"$\Delta\omega_c > 0$ (V+)"), (-1, r"$\Delta\omega_c < 0$ (V-)")):
+            for sign, name in ((1, r"$\Delta\omega_c > 0$ (V+)"), (-1, r"$\Delta\omega_c < 0$ (V−)")):
                 sel = g == sign
                 ax.plot(data.tau_c[kind][sel], data.delta_omega(kind)[sel], "o", ms=3, mfc="none",
                         color=GROUP_COLOURS[sign], label=f"{name}: {sel.sum()}")
@@ -411,19 +624,25 @@ def fig7(data, published=None):
     return fig
 
 
-def fig8(R, groups):
-    """Fig. 8: the correlation r_ab (Eq. 28) of the gains, ordered by group."""
+def fig8(R, groups, V=None):
+    """Fig. 8: the correlation r_ab (Eq. 28) of the gains, ordered by group (V+ first)."""
     order = np.argsort(-np.asarray(groups), kind="stable")
     with style():
-        fig, ((ax,),) = new_figure(width=4.6, height=4.0)
+        fig, ((ax,),) = new_figure(width=4.8, height=4.4)
         im = ax.imshow(R[np.ix_(order, order)], cmap="copper", origin="lower")
         ax.grid(False)
         fig.colorbar(im, ax=ax, label=r"$r_{ab}$")
         n_plus = int(np.sum(np.asarray(groups) > 0))
         ax.axhline(n_plus - 0.5, color="white", lw=0.6)
         ax.axvline(n_plus - 0.5, color="white", lw=0.6)
-        ax.set_xlabel("simulation b (V+ first, then V-)")
+        n = len(order)
+        for start, stop, name in ((0, n_plus, "V+"), (n_plus, n, "V−")):   # each group's block
+            if stop > start:
+                middle = (start + stop - 1) / 2
+                ax.text(middle, middle, name, color="black", ha="center", va="center", fontsize=10)
+        ax.set_xlabel("simulation b (V+ first, then V−)")
         ax.set_ylabel("simulation a")
+        ax.set_title(f"{n} pole placements" + (f" at V = {V:g} m/s" if V is not None else ""))
     return fig
 
 
@@ -470,6 +689,9 @@ def fig13(data):
                 label="hybrid predictor (checked sample)")
         ax.set_xlabel(r"critical time delay $\tau_c$ (s)")
         ax.set_ylabel(r"angular frequency $\omega_c$ (rad/s)")
+        speeds = np.unique(data.V)
+        ax.set_title(f"pole placement, V = {speeds.min():g} to {speeds.max():g} m/s "
+                     f"({speeds.size} speeds, exact $\\tau_c$)")
         handles, labels = ax.get_legend_handles_labels()  # markers at one readable size, off the data
         fig.legend([_proxy(h) for h in handles], labels, loc="outside lower center", ncols=2, fontsize=7)
     return fig

@@ -95,7 +95,8 @@ def _fig3_figure(run):
     orders = run.values["orders"]
     published = {r["order"]: (r["tau_c"], r["omega_c"]) for r in load_table("table3")["rows"]
                  if r["order"] in orders} if run.paper else None
-    return figures.fig3(run.data, published=published)
+    return figures.fig3(run.data, published=published,
+                        title=f"LQR ({figures.weighting_label(run.values['weighting'])}) at V = {run.values['V']:g} m/s")
 
 
 def _fig4_data(V, weighting, order, chi, t_end, airfoil):
@@ -115,7 +116,8 @@ def _fig4_summary(run):
 
 def _fig4_figure(run):
     quoted = {r["quantity"]: r["value"] for r in load_table("text")["rows"]}
-    return figures.fig4(run.data, published=quoted["fig4_omega"] if run.paper else None)
+    return figures.fig4(run.data, published=quoted["fig4_omega"] if run.paper else None,
+                        suptitle=f"LQR ({figures.weighting_label(run.values['weighting'])}) at V = {run.values['V']:g} m/s")
 
 
 def _fig5_data(V, weighting, order, tau_max, airfoil):
@@ -157,6 +159,8 @@ ITEMS = [
     Item("fig5", 6, "Fig. 5 — The two primary eigenvalues versus the delay, LQR at V = 30 m/s",
          "figure", "4.1", "06_fig05_primary_eigenvalues_v30.ipynb",
          setting={**_AT_30, "order": 6, "tau_max": 0.04, "airfoil": {}},
-         compute=_fig5_data, figures={"fig05": lambda run: figures.fig5(run.data)},
+         compute=_fig5_data, figures={"fig05": lambda run: figures.fig5(
+             run.data, title=f"LQR ({figures.weighting_label(run.values['weighting'])}) at V = {run.values['V']:g} m/s: "
+                             rf"$\tau$ from 0 (open) to {run.values['tau_max']:g} s (filled)")},
          texts={"summary": _fig5_summary}),
 ]

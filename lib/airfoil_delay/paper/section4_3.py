@@ -280,7 +280,9 @@ def _fig7_figure(run):
     t9 = [r for r in load_table("table9")["rows"] if r["order"] == 6]
     published = {"tau": [r["tau_c"] for r in t9],
                  "domega": [(r["omega_c"] - data.omega_0) / data.omega_0 for r in t9]} if run.paper else None
-    return figures.fig7(data, published)
+    return figures.fig7(data, published, suptitle=f"{run.values['n']} pole placements at V = {run.values['V']:g} m/s, "
+                                                  f"$\\gamma$ = {run.values['gamma']:g}, poles perturbed by up to "
+                                                  f"{run.values['eps_max']:g}")
 
 
 def _fig7_members(run):
@@ -299,7 +301,7 @@ def _fig8_summary(run):
     return f"r_ab within a group >= {within:.4f}; across the groups <= {across:.4f}"
 
 
-CASES_30 = (("30+", "fig09a"), ("30-", "fig09b"))
+CASES_30 = (("30+", "a"), ("30-", "b"))
 
 
 def _fig9_data(V, gamma, airfoil, orders, tau_max, omega_max, d_omega, gains):
@@ -318,12 +320,16 @@ def _fig9_summary(run):
         for case, d in run.data.items())
 
 
-def _fig9_figure(case):
+def _fig9_figure(zoom):
     def draw(run):
         orders = run.values["orders"]
-        published = {r["order"]: (r["tau_c"], r["omega_c"]) for r in load_table("table9")["rows"]
-                     if r["case"] == case and r["order"] in orders} if run.paper else None
-        return figures.fig3(run.data[case], title=f"case {case}", published=published)
+        published = {case: {r["order"]: (r["tau_c"], r["omega_c"]) for r in load_table("table9")["rows"]
+                            if r["case"] == case and r["order"] in orders} for case, _ in CASES_30} \
+            if run.paper else None
+        gains = "gains printed in Table 8" if run.values["gains"] == "published" else "this companion's gains"
+        return figures.fig9(run.data["30+"], run.data["30-"], published, zoom=zoom,
+                            suptitle=f"pole placement at V = {run.values['V']:g} m/s, $\\gamma$ = "
+                                     f"{run.values['gamma']:g}, {gains}")
     return draw
 
 
@@ -367,7 +373,8 @@ def _fig11_data(V, order, chi, t_end, airfoil):
 def _fig11_figure(run):
     quoted = {r["quantity"]: r["value"] for r in load_table("text")["rows"]}
     published = {"+": quoted["fig11_omega_30plus"], "-": quoted["fig11_omega_30minus"]} if run.paper else None
-    return figures.fig11(run.data.printed["30+"], run.data.printed["30-"], published)
+    return figures.fig11(run.data.printed["30+"], run.data.printed["30-"], published,
+                         suptitle=f"pole placement at V = {run.values['V']:g} m/s, the gains printed in Table 8")
 
 
 def _fig11_summary(run):
@@ -431,7 +438,7 @@ ITEMS = [
                 "members": _fig7_members}),
     Item("fig8", 13, "Fig. 8 — Correlation of the 100 pole-placement gains", "figure", "4.3",
          "13_fig08_gain_correlation.ipynb", setting=_PERTURBATIONS, compute=_fig8_data,
-         figures={"fig08": lambda run: figures.fig8(run.data.R, run.data.groups)},
+         figures={"fig08": lambda run: figures.fig8(run.data.R, run.data.groups, run.values["V"])},
          texts={"summary": _fig8_summary}),
     Item("table8", 14, "Table 8 — Pole-placement gains of the two families at V = 30 m/s", "table", "4.3",
          "14_table08_placement_gains.ipynb",
@@ -447,21 +454,25 @@ ITEMS = [
          setting={"V": 30.0, "gamma": -1.0, "airfoil": {}, "orders": [3, 4, 5], "tau_max": 0.03,
                   "omega_max": 80.0, "d_omega": PAPER_D_OMEGA["table9"], "gains": "published"},
          compute=_fig9_data, results={"fig9": Rows("text", fig9, quote_group="fig9")},
-         figures={name: _fig9_figure(case) for case, name in CASES_30},
+         figures={"fig09": _fig9_figure(False), "fig09_zoom": _fig9_figure(True)},
          texts={"summary": _fig9_summary}),
     Item("fig10", 17, "Fig. 10 — Modes I and II versus the delay for cases 30+ and 30−", "figure", "4.3",
          "17_fig10_placement_modes.ipynb",
          setting={"V": 30.0, "gamma": -1.0, "airfoil": {}, "order": 6, "tau_max": 0.03},
          compute=_fig10_data,
-         figures={f"fig10{x}": (lambda sign: lambda run: figures.fig5(run.data[sign], title=f"case 30{sign}"))(s)
-                  for s, x in (("+", "a"), ("-", "b"))},
+         figures={"fig10": lambda run: figures.fig10(
+             run.data["+"], run.data["-"],
+             f"pole placement at V = {run.values['V']:g} m/s, $\\gamma$ = {run.values['gamma']:g}, this companion's gains")},
          texts={"summary": _fig10_summary}),
     Item("fig11", 18, "Fig. 11 — Time responses around the critical delay, pole placement 30+ and 30−",
          "figure", "4.3", "18_fig11_time_responses_placement.ipynb",
          setting={"V": 30.0, "order": 6, "chi": 0.01, "t_end": 2.0, "airfoil": {}},
          compute=_fig11_data, results={"fig11": Rows("text", fig11, quote_group="fig11")},
          figures={"fig11": _fig11_figure,
-                  "fig11_own_gains": lambda run: figures.fig11(run.data.own["+"], run.data.own["-"])},
+                  "fig11_own_gains": lambda run: figures.fig11(
+                      run.data.own["+"], run.data.own["-"],
+                      suptitle=f"pole placement at V = {run.values['V']:g} m/s, this companion's own gains "
+                               "(one member of each family)")},
          texts={"summary": _fig11_summary, "own": _fig11_own}),
     Item("fig12", 19, "Fig. 12 — Critical delays and gain correlation of both families, V = 25 to 35 m/s",
          "figure", "4.3", "19_fig12_placement_speeds.ipynb",

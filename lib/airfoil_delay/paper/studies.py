@@ -110,7 +110,8 @@ class Fig6Data:
 
     For each case: ``poles[case]`` (N, 2) controlled poles [lambda_1, lambda_3]
     (positive imaginary part); ``hybrid[case]`` and ``exact[case]`` (N, 2) arrays
-    of (tau_c, omega_c); ``uncontrolled`` (N, 2) the uncontrolled poles.
+    of (tau_c, omega_c); ``orders[case]`` (N,) the Taylor order of each hybrid prediction
+    (0 where none); ``uncontrolled`` (N, 2) the uncontrolled poles.
     """
 
     speeds: np.ndarray
@@ -119,15 +120,16 @@ class Fig6Data:
     uncontrolled: np.ndarray
     hybrid: dict
     exact: dict
+    orders: dict = None
 
 
 def fig6_data(cases=(1, 2, 3, 4), speeds=tuple(range(25, 61)), params=None):
     """Data of Fig. 6: the four Table 7 weightings over V = 25..60 m/s."""
     speeds = np.asarray(speeds, dtype=float)
-    poles, hybrid, exact = {}, {}, {}
+    poles, hybrid, exact, orders = {}, {}, {}, {}
     uncontrolled = None
     for case in cases:
-        P, H, S, U = [], [], [], []
+        P, H, S, U, O = [], [], [], [], []
         for V in speeds:
             d = design_lqr(V, case, params)
             A0, A1 = d.system
@@ -137,12 +139,15 @@ def fig6_data(cases=(1, 2, 3, 4), speeds=tuple(range(25, 61)), params=None):
             try:
                 r = critical_delay_hybrid(A0, A1)
                 H.append((r.tau_c, r.omega_c))
+                O.append(r.order)
             except ValueError:
                 H.append((math.nan, math.nan))
+                O.append(0)
         X = delay_margin_exact(np.array([a for a, _ in S]), np.array([b for _, b in S]))  # every speed at once
         poles[case], hybrid[case], exact[case] = np.array(P), np.array(H), np.stack(X, axis=-1)
+        orders[case] = np.array(O)
         uncontrolled = np.array(U)
-    return Fig6Data(speeds, tuple(cases), poles, uncontrolled, hybrid, exact)
+    return Fig6Data(speeds, tuple(cases), poles, uncontrolled, hybrid, exact, orders)
 
 
 @dataclasses.dataclass(frozen=True)
