@@ -11,12 +11,14 @@ NOTEBOOKS := $(sort $(wildcard notebooks/[0-9]*.ipynb))
 JOBS   ?= 2
 PYTEST := MPLBACKEND=Agg OPENBLAS_NUM_THREADS=1 $(BIN)/python -m pytest -n $(JOBS) --dist loadfile
 
-.PHONY: help venv figures update-notebooks test test-fast bench errata clean distclean
+.PHONY: help venv figures update-notebooks test test-fast book explorer bench errata clean distclean
 
 help:
 	@echo "make figures          run every notebook headlessly: figures/, data/computed/"
 	@echo "make test             unit tests, regression of published numbers, nbval"
 	@echo "make test-fast        unit tests, regression and doctests, no notebook executed"
+	@echo "make book             the companion book from the stored notebooks -> build/book/index.html"
+	@echo "make explorer         the explorer (notebook 40) as a web app on localhost (Voila)"
 	@echo "make bench            benchmarks (timings printed, never asserted)"
 	@echo "make errata           what the errata would change (write: python -m airfoil_delay.paper.errata --write)"
 	@echo "make update-notebooks refresh the stored notebook outputs that nbval compares"
@@ -43,6 +45,13 @@ test: $(STAMP)
 
 test-fast: $(STAMP)
 	$(PYTEST) -m "not notebook" tests lib/airfoil_delay
+
+book: $(STAMP)
+	$(BIN)/python tools/build_book.py
+
+# Voila reads voila.json from the root: only the widgets' front-end extension is loaded.
+explorer: $(STAMP)
+	MPLBACKEND=Agg $(BIN)/voila notebooks/40_explorer.ipynb --Voila.ip=127.0.0.1
 
 bench: $(STAMP)
 	OPENBLAS_NUM_THREADS=1 $(BIN)/python benchmarks/run.py

@@ -287,12 +287,12 @@ def test_an_interrupted_run_stops_and_leaves_the_stored_notebook_whole(tmp_path,
     assert list((scratch_root / "data" / "computed").glob(".incomplete-*"))
 
 
-def test_readme_library_example_runs():
-    """The README's Python example is run as written (its claims in comments are checked too)."""
-    readme = (ROOT / "README.md").read_text(encoding="utf-8")
-    code = re.search(r"```python\n(.*?)```", readme, re.S).group(1)
+def test_library_guide_example_runs():
+    """The library guide's first example is run as written (its claims in comments are checked too)."""
+    guide = (ROOT / "docs" / "guide.md").read_text(encoding="utf-8")
+    code = re.search(r"```python\n(.*?)```", guide, re.S).group(1)
     namespace = {}
-    exec(compile(code, "README.md", "exec"), namespace)  # noqa: S102 - our own README
+    exec(compile(code, "docs/guide.md", "exec"), namespace)  # noqa: S102 - our own guide
     assert namespace["margin"].method == "pencil" and round(namespace["tau_c"], 6) == 0.027970
     assert namespace["p"].margin().method == "hybrid order 6" and not namespace["run"].paper
 
@@ -332,18 +332,40 @@ def test_citation_and_binder_point_at_the_paper_and_the_pins():
     assert kernel == {"airfoil-delay"} and "--name airfoil-delay" in post and os.access(ROOT / "binder" / "postBuild", os.X_OK)
 
 
-def test_readme_how_do_i_recipes_run(tmp_path, monkeypatch, capsys):
-    readme = (ROOT / "README.md").read_text(encoding="utf-8")
-    section = readme.split("## How do I…")[1].split("\n## ")[0]
-    blocks = re.findall(r"```python\n(.*?)```", section, re.S)
-    assert len(blocks) == 5
+def test_how_do_i_recipes_run(tmp_path, monkeypatch, capsys):
+    """Every recipe of docs/recipes.md runs as written; the cluster one as the script it is (its
+    main guard is what lets the spawned workers import it without rerunning the study)."""
+    recipes = (ROOT / "docs" / "recipes.md").read_text(encoding="utf-8")
+    blocks = re.findall(r"```python\n(.*?)```", recipes, re.S)
+    assert len(blocks) == 7
     monkeypatch.chdir(tmp_path)
+    scripts = [b for b in blocks if b.startswith("# my_study.py")]
+    assert len(scripts) == 1 and 'if __name__ == "__main__":' in scripts[0]
     for code in blocks:
-        exec(compile(code, "README.md", "exec"), {})  # noqa: S102 - our own README
+        if code not in scripts:
+            exec(compile(code, "docs/recipes.md", "exec"), {})  # noqa: S102 - our own recipes
     out = capsys.readouterr().out
     assert "V = 60 m/s: tau_c = " in out and "V_f = 21.40 m/s" in out and "h decays at -" in out
     assert "theodorsen: V_f = 23.50 m/s" in out and "(theodorsen sweep)" in out and "P(flutter at 25 ms) = " in out
+    assert "V = 30 m/s: tau_c = 0.027966 s, paper 0.028 (printed precision)" in out
     assert (tmp_path / "my_response.png").stat().st_size > 10_000
+    table = (tmp_path / "table6.csv").read_text(encoding="utf-8").splitlines()
+    assert table[0].startswith("V,order,order paper,order class,tau_c (s),") and len(table) == 37
+    (tmp_path / "my_study.py").write_text(scripts[0], encoding="utf-8")
+    run = subprocess.run([sys.executable, "my_study.py"], capture_output=True, text=True, timeout=300,
+                         env={**os.environ, "OPENBLAS_NUM_THREADS": "1"})
+    assert run.returncode == 0, run.stderr[-3000:]
+    assert re.fullmatch(r"mean tau_c over 20000 airfoils, on 2 workers: 0\.02\d\d s\n", run.stdout), run.stdout
+    assert "tau_c of" not in run.stderr, "progress=False leaves no progress line"
+
+
+def test_readme_is_short_and_links_the_book():
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    assert len(readme.splitlines()) <= 150
+    assert "make book" in readme and "build/book/index.html" in readme and "mybinder.org" in readme
+    pages = set(re.findall(r"\]\((docs/[a-z_]+\.md)\)", readme))
+    assert pages == {p.relative_to(ROOT).as_posix() for p in (ROOT / "docs").glob("*.md")} - {
+        "docs/index.md", "docs/paper.md", "docs/beyond.md", "docs/results.md", "docs/using.md", "docs/api.md"}
 
 
 @pytest.mark.notebook

@@ -4,8 +4,8 @@ Along the frontier ``(tau(omega), omega)`` of the frequency sweep
 (:func:`airfoil_delay.delay.frontier`, by default in the paper's reading), the
 eigenvalues of the order-p Taylor approximation are computed at ``tau(omega)``.
 The prediction is the point of the frontier where a primary eigenvalue's real part
-changes sign from negative (at the smaller delay tau_-) to positive (at the larger
-tau_+), Eq. (26), with the quality criterion
+changes sign from negative (at the smaller delay ``tau_-``) to positive (at the larger
+``tau_+``), Eq. (26), with the quality criterion::
 
     |Im(lambda_i(tau(omega))) - omega| / omega < eps,                     (Eq. 27)
 

@@ -1,7 +1,7 @@
 """The frequency grid of the paper's hybrid tables, inferred from its own numbers.
 
 Tables 3, 6, 9 and 11 print, besides tau_c and omega_c, the criterion of Eq. (27)
-and the real parts Re(lambda(tau_-)), Re(lambda(tau_+)) of Eq. (26), which are read
+and the real parts ``Re(lambda(tau_-))``, ``Re(lambda(tau_+))`` of Eq. (26), which are read
 at samples of a frequency grid the paper does not give. The real part of the
 order-p eigenvalue along the frontier is nearly linear across a sign change, so a
 printed pair (re_minus, re_plus) fixes two frequencies, the samples it was read at
@@ -52,7 +52,7 @@ __all__ = ["PAPER_D_OMEGA", "STEP_SPREAD", "ImpliedStep", "printed_systems", "im
 PAPER_D_OMEGA = {"table3": 0.0139, "table6": 0.0139, "table9": 0.0222, "table11": 0.0222}
 
 #: Relative uncertainty allowed on the step: the spread of the steps implied by the
-#: well-determined rows of Table 6 (|re_plus - re_minus| >= 5e-4), rounded up.
+#: well-determined rows of Table 6 (``|re_plus - re_minus| >= 5e-4``), rounded up.
 STEP_SPREAD = 0.02
 
 #: Candidate steps of the fit-quality table (rad/s), besides the fitted ones.
@@ -163,7 +163,7 @@ def grid_fit_table(tables=tuple(PAPER_D_OMEGA)):
     For each hypothesis (uniform in omega, uniform in tau): the median step over the
     rows and its relative median absolute deviation (MAD); a grid fits when the MAD
     is at the level of the printed rounding (about 1 %). Rows with a small printed
-    span (|re_plus - re_minus| < 5e-4) are rounded too coarsely to weigh in.
+    span (``|re_plus - re_minus| < 5e-4``) are rounded too coarsely to weigh in.
     """
     lines = [f"{'table':<8} {'rows':>4}  {'d_omega median':>14} {'MAD':>6}   {'d_tau median':>12} {'MAD':>6}"
              "   adopted d_omega"]
@@ -583,7 +583,7 @@ def read_on_lattice(A0, A1, prediction, lattice, at=None):
 
 
 def printed(value, decimals, rule):
-    """``value`` as printed at ``decimals``: ``"round"``ed or ``"chop"``ped (digits cut)."""
+    """``value`` as printed at ``decimals``, by ``rule``: ``"round"`` or ``"chop"`` (digits cut)."""
     scale = 10.0 ** decimals
     if rule == "chop":
         return math.copysign(math.floor(abs(value) * scale * (1 + 1e-12)) / scale, value)

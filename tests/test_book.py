@@ -1,0 +1,149 @@
+"""The companion book as a reader meets it: built from the stored notebooks with every warning
+an error, then every page opened in headless Chromium (Debian's package): no broken internal
+link or image, no console error, every formula typeset; screenshots under build/screenshots/.
+
+The browser is the ``chromium`` fixture of ``conftest.py``.
+"""
+import functools
+import http.server
+import re
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+from urllib.parse import unquote, urljoin, urlparse
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+BOOK = ROOT / "build" / "book"
+SHOTS = ROOT / "build" / "screenshots"
+
+
+@pytest.fixture(scope="module")
+def book():
+    run = subprocess.run([sys.executable, str(ROOT / "tools" / "build_book.py")],
+                         capture_output=True, text=True, cwd=ROOT)
+    assert run.returncode == 0, "the book has warnings or errors:\n" + run.stdout[-3000:] + run.stderr[-5000:]
+    assert run.stderr.strip() == "", run.stderr[-3000:]
+    return BOOK
+
+
+def test_book_has_a_page_for_every_notebook_and_reference_page(book):
+    notebooks = sorted(p.stem for p in (ROOT / "notebooks").glob("[0-9]*.ipynb"))
+    pages = sorted(p.stem for p in (book / "notebooks").glob("*.html"))
+    assert pages == notebooks
+    for page in ("index", "docs/status", "docs/errata", "docs/conventions", "docs/guide", "docs/recipes",
+                 "docs/running", "docs/architecture", "docs/api", "data/computed/reproduction"):
+        assert (book / f"{page}.html").exists(), page
+    api = (book / "docs" / "api.html").read_text(encoding="utf-8")
+    for name in ("delay_margin_exact", "critical_delay_hybrid", "design_lqr", "robust_place", "Result.to_pandas"):
+        assert f'id="airfoil_delay.' in api and name in api, name
+    landing = re.sub(r"<[^>]+>", "", (book / "index.html").read_text(encoding="utf-8"))
+    assert "make figures" in landing and "make test" in landing and "printed precision" in landing
+
+
+@pytest.fixture(scope="module")
+def browser(book, chromium):
+    handler = functools.partial(_QuietHandler, directory=str(book))
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    try:
+        yield chromium, f"http://127.0.0.1:{server.server_address[1]}/"
+    finally:
+        server.shutdown()
+
+
+class _QuietHandler(http.server.SimpleHTTPRequestHandler):
+    def log_message(self, *args):
+        pass
+
+
+_PAGE_STATE = """
+const images = [...document.images].map(i => [i.currentSrc || i.src, i.complete && i.naturalWidth > 0]);
+const links = [...document.querySelectorAll('a[href]')].map(a => a.href);
+const math = [...document.querySelectorAll('.math.notranslate')];   // Sphinx's, not MathJax's own
+const typeset = math.filter(m => m.querySelector('.MathJax, mjx-container')).length;   // not .MathJax_Error
+return {images, links, math: math.length, typeset};
+"""
+
+
+def _wait_for_mathjax(driver, timeout=30.0):
+    """Until every formula of the page is typeset (or has failed), or ``timeout`` s pass."""
+    pending = """return [...document.querySelectorAll('.math.notranslate')].filter(
+        m => !m.querySelector('.MathJax, .MathJax_Error, .MathJax_SVG, mjx-container')).length"""
+    end = time.monotonic() + timeout
+    while driver.execute_script(pending) and time.monotonic() < end:
+        time.sleep(0.1)
+
+
+def _target(url, base):
+    """The file a same-origin link points at, or None for an external one."""
+    if not url.startswith(base):
+        return None
+    path = unquote(urlparse(url).path).lstrip("/")
+    target = BOOK / path
+    return target / "index.html" if target.is_dir() else target
+
+
+def _page_problems(driver, base, page, external, timeout=30.0):
+    """What is wrong with one page as the browser shows it (external hosts go to ``external``)."""
+    driver.get_log("browser")   # what an earlier page left
+    driver.get(urljoin(base, page))
+    _wait_for_mathjax(driver, timeout)
+    state = driver.execute_script(_PAGE_STATE)
+    problems = [f"{page}: image {src} not loaded" for src, ok in state["images"] if not ok]
+    for link in state["links"]:
+        target = _target(link.split("#")[0], base)
+        if target is None:
+            external.add(urlparse(link).netloc)
+        elif not target.exists():
+            problems.append(f"{page}: broken link {link}")
+    if state["math"] != state["typeset"]:
+        problems.append(f"{page}: {state['math'] - state['typeset']} of {state['math']} formulas not typeset")
+    problems += [f"{page}: console {e['level']}: {e['message']}" for e in driver.get_log("browser")
+                 if e["level"] in ("SEVERE", "WARNING")]
+    return problems
+
+
+def test_every_page_opens_clean_in_chromium(browser):
+    driver, base = browser
+    pages = sorted(p.relative_to(BOOK).as_posix() for p in BOOK.rglob("*.html")
+                   if not p.relative_to(BOOK).parts[0].startswith("_"))
+    assert len(pages) > 40
+    problems, external = [], set()
+    for page in pages:
+        problems += _page_problems(driver, base, page, external)
+    assert not problems, "\n".join(problems[:40])
+    assert external <= {"doi.org", "mybinder.org", "www.sphinx-doc.org", "pydata-sphinx-theme.readthedocs.io"}, external
+
+
+def test_the_page_check_finds_what_is_broken(browser):
+    """The check above can fail: a page with a missing image, a dead link, a console error and
+    a formula MathJax leaves alone give those four problems."""
+    driver, base = browser
+    probe = BOOK / "_probe.html"
+    mathjax = next(BOOK.glob("_static/MathJax.js"))
+    probe.write_text(f"""<html><head><script src="{mathjax.relative_to(BOOK)}?config=TeX-AMS-MML_HTMLorMML-full">
+        </script></head><body><img src="_images/none.png"><a href="no-such-page.html">x</a>
+        <div class="tex2jax_ignore"><span class="math notranslate">\\(x\\)</span></div>
+        <script>console.error("probe")</script></body></html>""", encoding="utf-8")
+    try:
+        problems = _page_problems(driver, base, "_probe.html", set(), timeout=3.0)
+    finally:
+        probe.unlink()
+    kinds = sorted({p.split(": ", 1)[1].split(" ")[0] for p in problems})
+    assert {"image", "broken", "console", "1"} <= set(kinds), problems
+
+
+def test_screenshots_of_the_landing_page_and_a_table(browser):
+    driver, base = browser
+    SHOTS.mkdir(parents=True, exist_ok=True)
+    for page, name in (("index.html", "landing.png"), ("notebooks/09_table06_hybrid_lqr_speeds.html", "table6.png")):
+        driver.get(urljoin(base, page))
+        _wait_for_mathjax(driver)
+        assert driver.save_screenshot(str(SHOTS / name))
+        assert (SHOTS / name).stat().st_size > 50_000
+    text = driver.find_element("tag name", "body").text
+    assert "Table 6" in text and "0.0280" in text   # the table is on the page, not only its code
