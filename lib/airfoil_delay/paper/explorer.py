@@ -120,10 +120,16 @@ def explore(V=30.0, weighting=1, tau=0.025, airfoil=None, t_end=2.0):
                          sim.t, sim.y[:, 0], sim.y[:, 1])
 
 
-def draw(state):
-    """The explorer's figure: (a) roots, (b) the frontier tau(omega), (c) the response."""
+def draw(state, fig=None):
+    """The explorer's figure: (a) roots, (b) the frontier tau(omega), (c) the response;
+    drawn anew into ``fig`` when given, with the fixed margins :data:`APP_MARGINS` (the app
+    reuses one figure, whose renderer keeps the metrics of every text, and skips the layout)."""
     with style():
-        fig, ((ax_a, ax_b, ax_c),) = new_figure(ncols=3, width=11.0, height=3.6)
+        if fig is None:
+            fig, ((ax_a, ax_b, ax_c),) = new_figure(ncols=3, width=11.0, height=3.6)
+        else:
+            fig.clear()
+            ax_a, ax_b, ax_c = fig.subplots(1, 3, gridspec_kw=APP_MARGINS)
         ax_a.plot(state.poles.real, state.poles.imag, "x", color="0.4", ms=6, label=r"$\tau = 0$ (A - BG)")
         colour = "tab:green" if state.decays else "tab:red"
         ax_a.plot(state.roots.real, state.roots.imag, "o", mfc="none", color=colour, ms=6,
@@ -149,6 +155,7 @@ def draw(state):
         ax_c.plot(state.t, 1e3 * state.alpha, lw=0.8, color="tab:orange", label=r"$\alpha$ (mrad)")
         ax_c.set_xlabel("time t (s)")
         ax_c.set_ylabel(r"$h$ (mm), $\alpha$ (mrad)")
+        ax_c.ticklabel_format(axis="y", style="sci", scilimits=(-3, 3))
         ax_c.set_title("(c) response: " + ("decays" if state.decays else "grows"))
         ax_c.legend(loc="lower left", fontsize=7)
         fig.suptitle(f"LQR at V = {state.V:g} m/s, {state.weighting}; "
@@ -156,9 +163,17 @@ def draw(state):
     return fig
 
 
+#: Resolution of the app's image: drawn at it from the start, so that the text caches serve.
+APP_DPI = 90
+#: The app's margins (fractions of the figure): room for tick labels of up to five characters.
+APP_MARGINS = {"left": 0.065, "right": 0.99, "bottom": 0.14, "top": 0.84, "wspace": 0.36}
+
+
 def _png(fig):
+    """The figure as PNG bytes at :data:`APP_DPI`."""
+    fig.set_dpi(APP_DPI)
     buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=90)
+    fig.canvas.print_png(buffer)
     return buffer.getvalue()
 
 
@@ -178,6 +193,11 @@ def app(V=30.0, weighting=1, tau=0.025, airfoil=None):
                                 description="tau (ms)", continuous_update=False)
     image = widgets.Image(format="png")
     status = widgets.HTML()
+    # One figure, redrawn: its renderer keeps the texts' metrics (a new figure measures every
+    # text again, which costs more than drawing the data).
+    fig = draw(explore(V, weighting, tau, airfoil))
+    fig.set_dpi(APP_DPI)
+    fig.set_layout_engine("none")   # fixed margins, wide enough for any tick labels: no layout pass
 
     def update(_=None):
         try:
@@ -188,7 +208,8 @@ def app(V=30.0, weighting=1, tau=0.025, airfoil=None):
         except ValueError as error:
             status.value = f"<b>not computed</b>: {error}"
             return
-        image.value = _png(draw(state))
+        draw(state, fig)
+        image.value = _png(fig)
         status.value = f'<span class="explorer-status">{state.summary()}</span>'
 
     for w in (speed, case, maxima, delay):
