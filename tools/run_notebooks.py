@@ -39,14 +39,17 @@ KERNEL_ARGUMENTS = ["--IPKernelApp.log_level=CRITICAL"]
 
 
 def strip_run_metadata(path):
-    """Remove papermill's per-run metadata (timestamps, durations) from a notebook, and the
-    state of its widgets (a live kernel's, of no use stored: the explorer is rerun to be used)."""
+    """Remove papermill's per-run metadata (timestamps, durations) from a notebook, and its
+    widgets' state and views (a live kernel's, with a new random id each run: of no use stored,
+    the explorer is rerun to be used; the text form of the widget stays)."""
     nb = nbformat.read(path, as_version=4)
     nb.metadata.pop("papermill", None)
     nb.metadata.pop("widgets", None)
     for cell in nb.cells:
         cell.metadata.pop("papermill", None)
         cell.metadata.pop("execution", None)
+        for output in cell.get("outputs", []):
+            output.get("data", {}).pop("application/vnd.jupyter.widget-view+json", None)
     nbformat.write(nb, path)
 
 
