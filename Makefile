@@ -15,7 +15,7 @@ PYTEST := MPLBACKEND=Agg OPENBLAS_NUM_THREADS=1 $(BIN)/python -m pytest -n $(JOB
 
 help:
 	@echo "make figures          run every notebook headlessly: figures/, data/computed/"
-	@echo "make test             unit tests, regression of published numbers, nbval"
+	@echo "make test             unit tests, regression of published numbers, nbval, the book and the explorer in a browser"
 	@echo "make test-fast        unit tests, regression and doctests, no notebook executed"
 	@echo "make book             the companion book from the stored notebooks -> build/book/index.html"
 	@echo "make explorer         the explorer (notebook 40) as a web app on localhost (Voila)"
