@@ -136,7 +136,7 @@ def test_papermill_rerun_with_other_parameters(tmp_path):
         pytest.skip("papermill is not installed in this environment")
     before = {p.name: p.stat().st_mtime_ns for p in (ROOT / "data" / "computed").glob("*.json")}
     out = tmp_path / "t2.ipynb"
-    subprocess.run([str(papermill), "-k", "airfoil-delay", "--cwd", str(ROOT / "notebooks"),
+    subprocess.run([str(papermill), "-k", "airfoil-delay", "--start-timeout", "300", "--cwd", str(ROOT / "notebooks"),
                     str(ROOT / "notebooks" / "02_table02_lqr_v30.ipynb"), str(out),
                     "-p", "V", "40", "-p", "weighting", "4"],
                    check=True, capture_output=True, text=True)
@@ -151,7 +151,7 @@ def _papermill(tmp_path, notebook, *args, root=None):
     if not papermill.exists():
         pytest.skip("papermill is not installed in this environment")
     env = {**os.environ, "AIRFOIL_DELAY_ROOT": str(root)} if root else None
-    return subprocess.run([str(papermill), "-k", "airfoil-delay", "--cwd", str(ROOT / "notebooks"),
+    return subprocess.run([str(papermill), "-k", "airfoil-delay", "--start-timeout", "300", "--cwd", str(ROOT / "notebooks"),
                            str(ROOT / "notebooks" / notebook), str(tmp_path / "out.ipynb"), *args],
                           capture_output=True, text=True, env=env)
 

@@ -36,6 +36,9 @@ KERNEL = "airfoil-delay"
 #: a crash reaches the terminal (papermill reports a dead kernel); what the notebooks print
 #: and warn is unaffected.
 KERNEL_ARGUMENTS = ["--IPKernelApp.log_level=CRITICAL"]
+#: Seconds a kernel may take to start: several at once on a loaded 2-core machine (with a browser
+#: test beside them) have taken more than papermill's 60.
+KERNEL_START_TIMEOUT = 300
 
 
 def strip_run_metadata(path):
@@ -58,7 +61,8 @@ def _execute(nb, tmp):
     start = time.perf_counter()
     try:
         pm.execute_notebook(str(nb), str(tmp), kernel_name=KERNEL, cwd=str(nb.parent),
-                            progress_bar=False, log_output=False, extra_arguments=KERNEL_ARGUMENTS)
+                            progress_bar=False, log_output=False, extra_arguments=KERNEL_ARGUMENTS,
+                            start_timeout=KERNEL_START_TIMEOUT)
     except KeyboardInterrupt:
         return "interrupted", None, time.perf_counter() - start
     except pm.PapermillExecutionError as err:
