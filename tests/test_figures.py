@@ -44,8 +44,9 @@ def test_every_figure_is_also_a_reproducible_vector_pdf(tmp_path, monkeypatch):
 
 def test_the_paper_figures_have_their_pdf():
     root = Path(__file__).resolve().parents[1] / "figures"
-    pngs = sorted(p.stem for p in root.glob("*.png"))
-    assert pngs and pngs == sorted(p.stem for p in root.glob("*.pdf"))
+    # hidden names are the temporary files of a figure being saved (nbval may be running its notebook)
+    pngs = sorted(p.stem for p in root.glob("*.png") if not p.name.startswith("."))
+    assert pngs and pngs == sorted(p.stem for p in root.glob("*.pdf") if not p.name.startswith("."))
 
 
 def test_the_layout_check_sees_overlaps_and_text_outside_its_axes(tmp_path, monkeypatch):

@@ -129,21 +129,24 @@ def test_readme_status_table_covers_every_result():
 
 
 @pytest.mark.notebook
-def test_papermill_rerun_with_other_parameters(tmp_path):
-    """The README's recipe: another speed runs, writes to build/custom, leaves figures/ alone."""
+def test_papermill_rerun_with_other_parameters(tmp_path, scratch_root):
+    """The README's recipe: another speed runs, writes to build/custom, leaves figures/ and
+    data/computed/ alone (in a scratch root, so that notebooks run beside it cannot interfere)."""
     papermill = Path(sys.executable).parent / "papermill"
     if not papermill.exists():
         pytest.skip("papermill is not installed in this environment")
-    before = {p.name: p.stat().st_mtime_ns for p in (ROOT / "data" / "computed").glob("*.json")}
+    before = {p: p.stat().st_mtime_ns for p in scratch_root.rglob("*") if p.is_file()}
     out = tmp_path / "t2.ipynb"
     subprocess.run([str(papermill), "-k", "airfoil-delay", "--start-timeout", "300", "--cwd", str(ROOT / "notebooks"),
                     str(ROOT / "notebooks" / "02_table02_lqr_v30.ipynb"), str(out),
                     "-p", "V", "40", "-p", "weighting", "4"],
-                   check=True, capture_output=True, text=True)
+                   check=True, capture_output=True, text=True, env={**os.environ, "AIRFOIL_DELAY_ROOT": str(scratch_root)})
     text = out.read_text(encoding="utf-8")
     assert "Not the paper's setting" in text and "build/custom/" in text
-    after = {p.name: p.stat().st_mtime_ns for p in (ROOT / "data" / "computed").glob("*.json")}
-    assert before == after
+    after = {p: p.stat().st_mtime_ns for p in scratch_root.rglob("*") if p.is_file()}
+    assert {p: t for p, t in after.items() if p in before} == before
+    new = set(after) - set(before)
+    assert new and all(p.relative_to(scratch_root).parts[:2] == ("build", "custom") for p in new)
 
 
 def _papermill(tmp_path, notebook, *args, root=None):
