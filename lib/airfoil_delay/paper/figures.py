@@ -646,7 +646,7 @@ def fig8(R, groups, V=None):
     return fig
 
 
-def fig12(data, published=None):
+def fig12(data, published=None, suptitle=None):
     """Fig. 12: (a) (tau_c, omega_c) of both families over V, (b) correlation of their gains.
 
     ``published``: ``{"+": (tau, omega), "-": (tau, omega)}`` drawn as +, if given.
@@ -673,6 +673,8 @@ def fig12(data, published=None):
         ax_b.set_yticks(every, [labels[k] for k in every], fontsize=7)
         ax_b.set_xlabel("gain (speed in m/s, family)")
         ax_b.set_title("(b) correlation of the gains")
+        if suptitle:
+            fig.suptitle(suptitle, fontsize=9)
     return fig
 
 

@@ -411,7 +411,8 @@ def _fig12_figure(run):
     published = {s: ([r["tau_c"] for r in rows if r["case"].endswith(s)],
                      [r["omega_c"] for r in rows if r["case"].endswith(s)])
                  for s in "+-"} if run.paper else None
-    return figures.fig12(run.data, published)
+    return figures.fig12(run.data, published, suptitle=f"pole placement, $\\gamma$ = {run.values['gamma']:g}: "
+                                                       "this companion's gains of each family at each speed")
 
 
 def _by_speed(setting):
