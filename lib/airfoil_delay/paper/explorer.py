@@ -5,7 +5,7 @@ the three things the paper reads together: the roots of the delayed loop (Eq. 24
 the delay-free closed-loop poles, the frontier tau(omega) of Sec. 3.2.3 with the exact
 critical delay (tau_c, omega_c), and the time response at tau. :func:`explore` computes
 them (about 0.1 s), :func:`draw` draws them, :func:`app` puts sliders on them (ipywidgets;
-it runs as a web page under Voila: ``voila notebooks/40_explorer.ipynb``).
+it runs as a web page under Voila: ``make explorer``).
 """
 import dataclasses
 import io
@@ -15,9 +15,9 @@ import numpy as np
 
 from ..delay import delay_margin_exact, frequency_sweep
 from ..lqr import design_lqr
-from ..simulation import simulate
+from ..simulation import Simulation, simulate
 from ..spectrum import dde_roots
-from .figures import new_figure, style, weighting_label
+from .figures import new_figure, response_panel, style, weighting_label
 from .items import Item
 from .results import params_of
 
@@ -47,9 +47,9 @@ class ExplorerState:
         The rightmost roots of the delayed loop at ``tau``, decreasing real part.
     omega, frontier : (N,) ndarray
         The frequency grid (rad/s) and tau(omega) on it (s, the paper's reading).
-    t, h, alpha : (M,) ndarray
-        The response from the initial condition of Figs. 4 and 11: time (s), plunge (m),
-        pitch (rad).
+    response : Simulation
+        The response from the initial condition of Figs. 4 and 11 (``t``, ``h``, ``alpha``:
+        its time, s, plunge, m, and pitch, rad).
     """
 
     V: float
@@ -61,9 +61,19 @@ class ExplorerState:
     roots: np.ndarray
     omega: np.ndarray
     frontier: np.ndarray
-    t: np.ndarray
-    h: np.ndarray
-    alpha: np.ndarray
+    response: Simulation
+
+    @property
+    def t(self):
+        return self.response.t
+
+    @property
+    def h(self):
+        return self.response.y[:, 0]
+
+    @property
+    def alpha(self):
+        return self.response.y[:, 1]
 
     @property
     def growth(self):
@@ -114,10 +124,9 @@ def explore(V=30.0, weighting=1, tau=0.025, airfoil=None, t_end=2.0):
     margin = delay_margin_exact(A0, A1)
     sweep = frequency_sweep(A0, A1)
     roots = dde_roots(A0, A1, tau, n_roots=N_ROOTS)
-    sim = simulate(A0, A1, tau, t_end)
     return ExplorerState(float(V), weighting_label(weighting), float(tau), margin.tau_c, margin.omega_c,
                          np.linalg.eigvals(A0 + A1), roots, sweep.omega, sweep.tau,
-                         sim.t, sim.y[:, 0], sim.y[:, 1])
+                         simulate(A0, A1, tau, t_end))
 
 
 def draw(state, fig=None):
@@ -151,12 +160,8 @@ def draw(state, fig=None):
         ax_b.set_title(r"(b) frontier $\tau(\omega)$, Sec. 3.2.3")
         ax_b.legend(loc="upper right", fontsize=7)
 
-        ax_c.plot(state.t, 1e3 * state.h, lw=0.8, color="tab:blue", label=r"$h$ (mm)")
-        ax_c.plot(state.t, 1e3 * state.alpha, lw=0.8, color="tab:orange", label=r"$\alpha$ (mrad)")
-        ax_c.set_xlabel("time t (s)")
-        ax_c.set_ylabel(r"$h$ (mm), $\alpha$ (mrad)")
+        response_panel(ax_c, state.response, "(c) response: " + ("decays" if state.decays else "grows"))
         ax_c.ticklabel_format(axis="y", style="sci", scilimits=(-3, 3))
-        ax_c.set_title("(c) response: " + ("decays" if state.decays else "grows"))
         ax_c.legend(loc="lower left", fontsize=7)
         fig.suptitle(f"LQR at V = {state.V:g} m/s, {state.weighting}; "
                      rf"$\tau$ = {1e3 * state.tau:.2f} ms = {state.tau / state.tau_c:.2f} $\tau_c$", fontsize=9)

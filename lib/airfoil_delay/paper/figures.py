@@ -14,6 +14,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.ticker import MaxNLocator
 
+from ..lqr import LQRWeighting
 from .paths import absolute, output_dir, relative, replacing
 
 __all__ = ["style", "new_figure", "save", "SavedFigure", "fingerprint", "absolute", "STABLE",
@@ -77,13 +78,17 @@ def fingerprint(fig, digits=4):
 
 
 def weighting_label(weighting):
-    """How a figure names an LQR weighting: a Table 7 case, or the mapping's own name."""
-    if not isinstance(weighting, dict):
-        return f"Table 7 case {weighting}"
+    """How a figure names an LQR weighting: a Table 7 case, the mapping's own name, its Bryson
+    maxima, or "own Q, R" (the core's :class:`~airfoil_delay.lqr.LQRWeighting` reads it)."""
+    w = LQRWeighting.of(weighting)
+    if isinstance(weighting, (int, np.integer)):
+        return f"Table 7 {w.name}"
+    if not isinstance(weighting, dict):    # an LQRWeighting, or a bare Q
+        return w.name if isinstance(weighting, LQRWeighting) else "own Q, R"
     if "name" in weighting:
-        return str(weighting["name"])
-    if "y_max" in weighting:
-        return "y_max = [" + ", ".join(f"{v:g}" for v in weighting["y_max"]) + "]"
+        return w.name
+    if w.Q_matrix is None:
+        return "y_max = [" + ", ".join(f"{v:g}" for v in w.y_max) + "]"
     return "own Q, R"
 
 
