@@ -2,6 +2,8 @@
 module top, and one registry the paper layer is described by."""
 import ast
 import inspect
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -126,3 +128,21 @@ def test_notebook_variables_are_not_parameters():
     assert parameters(namespace) == {"V": 31.0}
     with pytest.raises(ValueError, match="unknown parameter Vinf: 02_table02_lqr_v30.ipynb takes V"):
         run("table2", **parameters({"Vinf": 40}))
+
+
+def test_importing_the_package_imports_none_of_its_heavy_dependencies():
+    """``import airfoil_delay`` is lazy (SPEC 1): SciPy, python-control, SALib, matplotlib and
+    dask load only when a name that needs them is used; every exported name still resolves."""
+    code = ("import sys, airfoil_delay as a\n"
+            "heavy = ('scipy', 'control', 'SALib', 'matplotlib', 'distributed', 'airfoil_delay.delay')\n"
+            "print(sorted(m for m in heavy if m in sys.modules))\n"
+            "a.delay_margin_exact\n"
+            "print(sorted(m for m in heavy if m in sys.modules))\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split("\n")
+    assert out[0] == "[]", out[0]
+    assert "airfoil_delay.delay" in out[1] and "control" not in out[1] and "SALib" not in out[1], out[1]
+    for name in airfoil_delay.__all__:
+        assert getattr(airfoil_delay, name) is not None
+    assert set(airfoil_delay.__all__) <= set(dir(airfoil_delay))
+    with pytest.raises(AttributeError, match="no attribute 'tau_c'"):
+        airfoil_delay.tau_c

@@ -22,16 +22,17 @@ import dataclasses
 import math
 
 import numpy as np
-from SALib.analyze import sobol as sobol_analysis
-from SALib.sample import sobol as sobol_design
-
-from . import _progress
+from . import _lazy, _progress
 from ._validation import finite_array, finite_scalar, integer, matrix, speeds
 from .delay import delay_margin_exact
 from .lqr import LQRWeighting, design_lqr
 from .model import _params, state_space
 from .parameters import FIELDS, ParameterSamples
 from .system import clearly_stable
+
+# SciPy's statistics, which SALib imports, take about a second: only sobol_indices needs them.
+sobol_analysis = _lazy.load("SALib.analyze.sobol")
+sobol_design = _lazy.load("SALib.sample.sobol")
 
 __all__ = ["DelayMarginSamples", "sample_delay_margins", "sample_parameters", "SobolIndices", "sobol_indices",
            "check_spread", "BLOCK", "DISTRIBUTIONS"]

@@ -8,13 +8,16 @@ import dataclasses
 import math
 from collections.abc import Mapping
 
-import control
 import numpy as np
 
+from . import _lazy
 from ._validation import finite_array, finite_scalar, integer, square_matrix
 from .model import state_space
 from .system import DelaySystem, plant_and_gain, uncontrollable_mode
 from .tracking import track_eigenvalues
+
+# python-control imports matplotlib's pyplot (about a second): loaded at the first design.
+control = _lazy.load("control")
 
 __all__ = ["bryson", "LQRWeighting", "LQR_CASES", "lqr_gain", "split_gain", "join_gain",
            "closed_loop_poles", "associate_poles", "LQRDesign", "design_lqr"]

@@ -10,9 +10,9 @@ import contextlib
 import dataclasses
 import os
 
-import distributed
 import numpy as np
 
+from .. import _lazy
 from ..delay import delay_margin_exact
 from ..dispersion import sample_delay_margins, sobol_indices
 from ..families import placement_families
@@ -23,6 +23,9 @@ from ..system import DelaySystem
 from . import figures
 from .items import Item
 from .results import params_of
+
+# Loaded when a run goes to a cluster.
+distributed = _lazy.load("distributed")
 
 __all__ = ["ITEMS", "DispersionStudy", "FamiliesUnderDispersion", "cluster"]
 
