@@ -4,7 +4,8 @@ import math
 import numpy as np
 import pytest
 import scipy.linalg
-from airfoil_delay import DelaySystem, design_lqr, join_gain, paper_poles, place_knv0, state_space, system_matrices
+from airfoil_delay import (DelaySystem, design_lqr, join_gain, paper_poles, place_knv0, random_loop, state_space,
+                           system_matrices)
 from airfoil_delay import delay
 from airfoil_delay._linalg import det_and_derivatives, kron_sum
 from airfoil_delay.delay import delay_margin_exact, frequency_sweep, frontier
@@ -414,3 +415,59 @@ def test_long_stacks_are_done_in_chunks_with_the_same_answers(monkeypatch):
     chunked = delay_margin_exact(A0, A1)
     np.testing.assert_array_equal(chunked.tau_c, whole.tau_c)
     np.testing.assert_array_equal(chunked.omega_c, whole.omega_c)
+
+
+def _unimodular(z):
+    z = z[np.isfinite(z)]
+    return z[np.abs(np.abs(z) - 1.0) < 1e-3]
+
+
+def _same_roots(a, b, atol):
+    assert a.size == b.size
+    assert np.abs(a[:, None] - b[None, :]).min(axis=1).max() <= atol
+    assert np.abs(a[:, None] - b[None, :]).min(axis=0).max() <= atol
+
+
+@pytest.mark.parametrize("case", ["airfoil", "undamped", "chain12", "chain12-rank3"])
+def test_the_reduced_pencil_has_the_unimodular_roots_of_the_whole_one(case):
+    """The closed-form reduction (centred on A0 + A1, in its eigenbasis), the dense reduction
+    and the whole 2 n^2 pencil give the same unimodular z; the closed form also where A0 is
+    undamped (A0 (+) A0 singular: the dense reduction centred on A0 is at the mercy of rounding there)."""
+    if case == "airfoil":
+        A0, A1 = design_lqr(30.0).system
+    elif case == "undamped":  # Table 1's airfoil has no structural damping: A0 at V = 0 has +-j omega
+        A, B = state_space(0.0)
+        A0, A1 = DelaySystem.closed_loop(A, B, design_lqr(30.0).G)
+    else:
+        A0, A1 = random_loop(12, rank=3 if case.endswith("rank3") else 1, seed=1)
+    c, B0, B1 = delay._normalise(A0, A1)
+    r = int(np.linalg.matrix_rank(B1))
+    whole = _unimodular(delay._full_pencil_z(B0, B1))
+    closed = _unimodular(delay._reduced_pencil_z(B0[None], B1[None], r)[0])
+    assert whole.size
+    _same_roots(closed, whole, 1e-9)
+    dense = delay._reduced_pencil_z_dense(B0[None], B1[None], r)[0]
+    if not np.isnan(dense).all():  # undamped: near singular, or not, at rounding level
+        _same_roots(_unimodular(dense), whole, 1e-9)
+
+
+def test_an_ill_conditioned_eigenbasis_takes_the_dense_reduction(monkeypatch):
+    A0, A1 = _placement_stack(12)
+    closed = delay_margin_exact(A0, A1)
+    monkeypatch.setattr(delay, "_EIGENBASIS_COND", 0.0)  # every eigenbasis "ill-conditioned"
+    dense = delay_margin_exact(A0, A1)
+    np.testing.assert_allclose(dense.tau_c, closed.tau_c, rtol=1e-12)
+    monkeypatch.setattr(delay, "_reduced_pencil_z_dense", lambda B0, B1, r: np.full((len(B0), 2 * 4 * r), np.nan))
+    whole = delay_margin_exact(A0, A1)  # and where neither reduction applies, the whole pencil
+    np.testing.assert_allclose(whole.tau_c, closed.tau_c, rtol=1e-12)
+
+
+@pytest.mark.parametrize("n", [8, 16])
+def test_larger_loops_single_and_stacked_agree_with_the_frequency_sweep(n):
+    A0, A1 = random_loop(n, rank=1, seed=2)
+    m = delay_margin_exact(A0, A1)
+    stacked = delay_margin_exact(A0[None], A1[None])
+    assert stacked.tau_c[0] == m.tau_c
+    sweep = frequency_sweep(A0, A1, 0.01, 30.0, n_omega=50001)
+    assert m.tau_c == pytest.approx(sweep.tau_c, rel=1e-10)
+    assert m.omega_c == pytest.approx(sweep.omega_c, rel=1e-10)

@@ -98,8 +98,10 @@ def test_control_effort_is_the_delayed_feedback():
     np.testing.assert_allclose(s.u[later], -lagged @ d.G.T, rtol=1e-4, atol=1e-6 * np.abs(s.u).max())
     np.testing.assert_allclose(s.u[before], 0.0)
     for method in ("exact", "dop853"):  # at t = tau the delayed state is y(0)
-        r = simulate(*d.system, tau, 0.2, G=d.G, dt=tau / 10, method=method)
-        np.testing.assert_allclose(r.u[10], -d.G @ r.y[0], rtol=1e-9)
+        # tau = 2^-6 s and dt = tau / 8 are binary fractions: the grid holds t = tau exactly
+        r = simulate(*d.system, 2.0**-6, 0.2, G=d.G, dt=2.0**-9, method=method)
+        assert r.t[8] == 2.0**-6
+        np.testing.assert_allclose(r.u[8], -d.G @ r.y[0], rtol=1e-9)
     with pytest.raises(ValueError, match="G must have 4 columns"):
         simulate(*d.system, tau, 0.2, G=np.ones((2, 3)))
 

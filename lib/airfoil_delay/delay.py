@@ -107,7 +107,8 @@ def default_omega_range(A0, A1):
 
 
 def _omega_range(omega_min, omega_max, A0, A1):
-    lo, hi = default_omega_range(A0, A1)
+    # the default range only where one is not given (it fails where 0 is an eigenvalue of A0 + z A1)
+    lo, hi = default_omega_range(A0, A1) if omega_min is None or omega_max is None else (None, None)
     omega_min = lo if omega_min is None else finite_scalar("omega_min", omega_min, low=0.0, low_open=True)
     omega_max = hi if omega_max is None else finite_scalar("omega_max", omega_max)
     if omega_max <= omega_min:
@@ -477,9 +478,11 @@ def delay_margin_exact(A0, A1, rtol=1e-9):
     eigenvalue of ``A0 + z A1`` and ``-j omega`` one of ``A0 + z^-1 A1``, with
     ``z = exp(-j omega tau)``; hence ``det(z^2 (A1 (x) I) + z (A0 (+) A0) + I (x) A1) = 0``.
     Its unimodular eigenvalues give every crossing frequency without a frequency grid; the
-    pencil is reduced to size ``2 n rank(A1)`` by the determinant lemma (``A1 = U V``:
-    ``det(K0 + (U (x) I) z (V (x) I) + (I (x) U) z^-1 (I (x) V))``, ``K0 = A0 (+) A0``), or
-    taken whole (``2 n^2``) where ``K0`` is near singular.
+    pencil is reduced to size ``2 n rank(A1)`` by the determinant lemma (``A1 = U V``, centred
+    on the closed loop ``Ac = A0 + A1``: ``det(Ac (+) Ac + (z - 1)(U (x) I)(V (x) I) + (z^-1 - 1)
+    (I (x) U)(I (x) V))``), whose Sylvester solves have closed forms in the eigenbasis of ``Ac``:
+    O(rank^2 n^3) work besides the eigenvalues of order ``2 n rank(A1)``. It is taken whole
+    (``2 n^2``) only where the reduction is numerically singular.
 
     The answer does not depend on the units: the problem is first balanced (a diagonal
     similarity, which undoes a change of state units) and its time scaled by a spectral
@@ -586,11 +589,76 @@ def _inverse_and_condition(M):
     return inv, np.where(np.isfinite(cond), cond, np.inf)
 
 
+#: The eigenvector matrix S of A0 + A1 is used in closed form below this condition number.
+_EIGENBASIS_COND = 1e8
+
+
 def _reduced_pencil_z(B0, B1, r):
     """Eigenvalues z of the Chen-Gu-Nett pencil of every case from its reduction to size
-    2 n r (A1 = U V of rank r), shape (N, 2 n r); a row of nan where the reduction does
-    not apply (B0 (+) B0 or the pencil's leading block near singular): those cases go
-    the full way."""
+    2 n r (A1 = U V of rank r), shape (N, 2 n r); a row of nan where the reduction does not
+    apply: those cases go the full way.
+
+    The reduction is centred on the closed loop ``Ac = B0 + B1``: with ``z B1 = Ac - B0 +
+    (z - 1) B1``, the pencil is ``Ac (+) Ac + (z - 1) (U (x) I)(V (x) I) + (z^-1 - 1) (I (x) U)(I (x)
+    V)``, and ``Ac (+) Ac`` is invertible whatever A0 is (its eigenvalues ``lambda_i + lambda_j``
+    have negative real parts: Ac is Hurwitz), so no case is lost to an undamped or singular A0.
+    The determinant lemma leaves ``det(I + D(z) M)``, ``D = diag((z - 1) I, (z^-1 - 1) I)``,
+    ``M = W (Ac (+) Ac)^-1 U~``; in the eigenbasis ``Ac = S Lambda S^-1`` the Sylvester solves
+    that ``M`` needs have closed forms, ``M = (I (x) S) [[X1, X2], [X2, X1]] (I (x) S^-1)`` with
+    blocks ``X1[rho, sigma] = diag_j sum_i V~[rho, i] U~[i, sigma] / (lambda_i + lambda_j)`` and
+    ``X2[rho, sigma]_ik = U~[i, sigma] V~[rho, k] / (lambda_i + lambda_k)`` (``U~ = S^-1 U``,
+    ``V~ = V S``): O(r^2 n^3) work instead of a dense inverse of order n^2. Where S is
+    ill-conditioned (above :data:`_EIGENBASIS_COND`), the dense form (:func:`_reduced_pencil_z_dense`).
+    """
+    N, n, _ = B0.shape
+    U, s, Vh = np.linalg.svd(B1)
+    U, V = U[..., :r] * s[:, None, :r], Vh[:, :r, :]
+    z = np.full((N, 2 * n * r), complex(np.nan, np.nan))
+    lam, S = np.linalg.eig(B0 + B1)
+    P, cond = _inverse_and_condition(S)
+    good = cond < _EIGENBASIS_COND
+    if not good.all():
+        bad = np.flatnonzero(~good)
+        z[bad] = _reduced_pencil_z_dense(B0[bad], B1[bad], r)
+    if not good.any():
+        return z
+    lam, S, P, U, V = lam[good], S[good], P[good], U[good], V[good]
+    M = S.shape[0]
+    Ut, Vt = P @ U, V @ S  # (M, n, r), (M, r, n)
+    L = 1.0 / (lam[:, :, None] + lam[:, None, :])  # Re < 0: never 0
+    H = np.einsum("mri,mis,mij->mrsj", Vt, Ut, L)  # (M, r, r, n)
+    X2 = Ut.transpose(0, 2, 1)[:, None, :, :, None] * L[:, None, None] * Vt[:, :, None, None, :]
+    X1 = (S[:, None, None] * H[..., None, :]) @ P[:, None, None]  # S diag(H) S^-1, (M, r, r, n, n)
+    X2 = S[:, None, None] @ X2 @ P[:, None, None]
+    # real in exact arithmetic (Ac is real); blocks (rho, sigma) of n x n to (M, r n, r n)
+    X1 = X1.real.transpose(0, 1, 3, 2, 4).reshape(M, r * n, r * n)
+    X2 = X2.real.transpose(0, 1, 3, 2, 4).reshape(M, r * n, r * n)
+    Id = np.broadcast_to(np.eye(r * n), X1.shape)
+    z[good] = _linear_pencil_z(np.block([[Id - X1, -X2], [X2, X1]]), np.block([[X1, X2], [-X2, Id - X1]]))
+    return z
+
+
+def _linear_pencil_z(A, Bm):
+    """Eigenvalues z of ``A + z Bm = 0`` for stacks: ``eig(-Bm^-1 A)`` where Bm is well conditioned,
+    else ``1 / eig(-A^-1 Bm)``; nan rows where neither is."""
+    Binv, cond_b = _inverse_and_condition(Bm)
+    by_b = cond_b < 1e10
+    out = np.full(A.shape[:2], complex(np.nan, np.nan))
+    if by_b.any():
+        out[by_b] = np.linalg.eigvals(-Binv[by_b] @ A[by_b])
+    if not by_b.all():
+        Ainv, cond_a = _inverse_and_condition(A[~by_b])
+        by_a = np.flatnonzero(~by_b)[cond_a < 1e10]
+        if by_a.size:
+            with np.errstate(divide="ignore", invalid="ignore"):
+                out[by_a] = 1.0 / np.linalg.eigvals(-Ainv[cond_a < 1e10] @ Bm[by_a])
+    return out
+
+
+def _reduced_pencil_z_dense(B0, B1, r):
+    """:func:`_reduced_pencil_z` the dense way, centred on ``B0 (+) B0`` (inverted as an n^2 x n^2
+    matrix): for the cases whose closed loop has an ill-conditioned eigenbasis; nan rows where
+    ``B0 (+) B0`` or the pencil's leading block is near singular."""
     N, n, _ = B0.shape
     U, s, Vh = np.linalg.svd(B1)
     U, V = U[..., :r] * s[:, None, :r], Vh[:, :r, :]
@@ -608,21 +676,7 @@ def _reduced_pencil_z(B0, B1, r):
     m = n * r
     M11, M12, M21, M22 = M[:, :m, :m], M[:, :m, m:], M[:, m:, :m], M[:, m:, m:]
     Id, Zm = np.broadcast_to(np.eye(m), M11.shape), np.zeros_like(M11)
-    A = np.block([[Id, Zm], [M21, M22]])
-    Bm = np.block([[M11, M12], [Zm, Id]])
-    # A + z B = 0: z = eig(-B^-1 A) where B is well conditioned, else 1 / eig(-A^-1 B)
-    Binv, cond_b = _inverse_and_condition(Bm)
-    by_b = cond_b < 1e10
-    out = np.full((int(good.sum()), 2 * m), complex(np.nan, np.nan))
-    if by_b.any():
-        out[by_b] = np.linalg.eigvals(-Binv[by_b] @ A[by_b])
-    if not by_b.all():
-        Ainv, cond_a = _inverse_and_condition(A[~by_b])
-        by_a = np.flatnonzero(~by_b)[cond_a < 1e10]
-        if by_a.size:
-            with np.errstate(divide="ignore", invalid="ignore"):
-                out[by_a] = 1.0 / np.linalg.eigvals(-Ainv[cond_a < 1e10] @ Bm[by_a])
-    z[good] = out
+    z[good] = _linear_pencil_z(np.block([[Id, Zm], [M21, M22]]), np.block([[M11, M12], [Zm, Id]]))
     return z
 
 

@@ -169,9 +169,15 @@ def _margins(V, gains, samples, nominal):
 
 
 def _chunk(blocks, n, seed, spec, nominal, V, gains):
-    """Samples and margins of consecutive blocks (a task of the cluster, or of the loop)."""
-    samples = _draw(blocks, n, seed, spec, nominal)
-    return samples, _margins(V, gains, samples, nominal)
+    """Margins ``(tau_c, omega_c)`` of consecutive blocks (a task of the cluster, or of the loop):
+    the samples stay on the worker, the client draws them again from the seed."""
+    return _margins(V, gains, _draw(blocks, n, seed, spec, nominal), nominal)
+
+
+def _chunk_summary(blocks, n, seed, spec, nominal, V, gains, tau):
+    """The :class:`DelayMarginSummary` of consecutive blocks: a few hundred kB whatever their size."""
+    t, _ = _chunk(blocks, n, seed, spec, nominal, V, gains)
+    return _summary_of(t, tau)
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -313,20 +319,18 @@ def sample_delay_margins(V, controller, spread, n, seed=0, client=None, params=N
     if client is not None and not all(callable(getattr(client, a, None)) for a in ("map", "scheduler_info")):
         raise ValueError(f"client must be a dask.distributed.Client (or None: in process), got {client!r}")
     spec = _spec(spread, n, nominal)
+    size = 8 * n * (len(spec) + 2 * V_list.size)
+    if size > MAX_GATHER_BYTES:
+        raise ValueError(f"n = {n} samples at {V_list.size} speed(s) would gather {size / 1e9:.3g} GB on the client "
+                         f"(limit MAX_GATHER_BYTES = {MAX_GATHER_BYTES / 1e9:g} GB): summarize_delay_margins "
+                         "reduces them on the workers instead")
     gains = _gains(V_list, controller, nominal)
-    per = -(-chunk // BLOCK)
-    n_blocks = -(-n // BLOCK)
-    tasks = [list(range(j, min(j + per, n_blocks))) for j in range(0, n_blocks, per)]
-    if client is None:
-        parts = [_chunk(t, n, seed, spec, nominal, V_list, gains)
-                 for t in _progress.progress(tasks, f"tau_c of {n} airfoils", min_items=shown)]
-    else:
-        futures = client.map(_chunk, tasks, n=n, seed=seed, spec=spec, nominal=nominal, V=V_list, gains=gains,
-                             pure=False)
-        parts = _gather(client, futures, f"tau_c of {n} airfoils", shown)
-    samples = {name: np.concatenate([p[0][name] for p in parts]) for name in spec}
-    tau = np.concatenate([p[1][0] for p in parts], axis=1)
-    omega = np.concatenate([p[1][1] for p in parts], axis=1)
+    tasks = _tasks(n, chunk)
+    parts = _run(client, _chunk, tasks, dict(n=n, seed=seed, spec=spec, nominal=nominal, V=V_list, gains=gains),
+                 f"tau_c of {n} airfoils", shown, keep=list.append)
+    samples = _draw(range(-(-n // BLOCK)), n, seed, spec, nominal)
+    tau = np.concatenate([p[0] for p in parts], axis=1)
+    omega = np.concatenate([p[1] for p in parts], axis=1)
     if tau.shape[1] != n:  # pragma: no cover - a lost or doubled chunk would show here
         raise RuntimeError(f"{tau.shape[1]} margins for {n} samples")
     if v.ndim == 0:
@@ -334,35 +338,76 @@ def sample_delay_margins(V, controller, spread, n, seed=0, client=None, params=N
     return DelayMarginSamples(float(v) if v.ndim == 0 else V_list, samples, tau, omega, n, seed, dict(spread))
 
 
+def _tasks(n, chunk):
+    """Consecutive blocks per task: ``chunk`` cases rounded up to whole blocks."""
+    per = -(-chunk // BLOCK)
+    n_blocks = -(-n // BLOCK)
+    return [list(range(j, min(j + per, n_blocks))) for j in range(0, n_blocks, per)]
+
+
+def _run(client, func, tasks, kwargs, what, shown, keep):
+    """``func(task, **kwargs)`` of every task, handed to ``keep(acc, result)`` in task order (``acc``
+    a list, or the first result when ``keep`` merges), in process or on the cluster with at most
+    ``WINDOW`` tasks a worker in flight, so that neither the client nor the workers hold more than
+    a window of results whatever the number of tasks."""
+    acc = []
+    merge = keep is not list.append
+
+    def take(result):
+        nonlocal acc
+        if merge:
+            acc = result if isinstance(acc, list) else keep(acc, result)
+        else:
+            acc.append(result)
+
+    if client is None:
+        for t in _progress.progress(tasks, what, min_items=shown):
+            take(func(t, **kwargs))
+        return acc
+    workers = max(1, len(client.scheduler_info().get("workers", {})))
+    width = WINDOW * workers
+    pending = [client.submit(func, t, **kwargs, pure=False) for t in tasks[:width]]
+    following = iter(tasks[width:])
+    for done in _progress.progress(range(len(tasks)), what, min_items=shown):
+        take(_result(client, pending[0], pending, done, len(tasks)))
+        pending.pop(0)  # the result is released on the cluster as the future goes
+        nxt = next(following, None)
+        if nxt is not None:
+            pending.append(client.submit(func, nxt, **kwargs, pure=False))
+    return acc
+
+
+#: Tasks a worker may have in flight (submitted, not yet taken by the client).
+WINDOW = 4
+#: The most :func:`sample_delay_margins` gathers on the client (samples, tau_c and omega_c).
+MAX_GATHER_BYTES = 10**9
+
 #: Seconds between looks at the cluster while waiting for a chunk, and how long a cluster may
 #: have no worker before the run gives up (the scheduler reruns a dead worker's chunks when
 #: another joins within it).
 POLL, NO_WORKER_GRACE = 2.0, 60.0
 
 
-def _gather(client, futures, what, shown=2):
-    """The chunks' results in task order; a clear error, never a hang, when the cluster has had no
-    worker for :data:`NO_WORKER_GRACE` seconds or its scheduler cannot be reached."""
-    parts = []
-    for f in _progress.progress(futures, what, min_items=shown):
-        idle = 0.0
-        while True:
-            try:
-                parts.append(f.result(timeout=POLL))
-                break
-            except TimeoutError:
-                pass
-            try:
-                workers = client.scheduler_info().get("workers", {})
-            except Exception as err:  # noqa: BLE001 - comm errors of several kinds
-                client.cancel(futures)
-                raise RuntimeError(f"the dask scheduler cannot be reached any more ({err}): the run stopped") from None
-            idle = idle + POLL if not workers else 0.0
-            if idle >= NO_WORKER_GRACE:
-                client.cancel(futures)
-                raise RuntimeError(f"the dask cluster has had no worker for {NO_WORKER_GRACE:g} s: the run stopped "
-                                   f"with {len(parts)} of {len(futures)} chunks done")
-    return parts
+def _result(client, future, pending, done, total):
+    """The result of ``future``; a clear error, never a hang (every pending task cancelled), when
+    the cluster has had no worker for :data:`NO_WORKER_GRACE` seconds or its scheduler cannot be
+    reached."""
+    idle = 0.0
+    while True:
+        try:
+            return future.result(timeout=POLL)
+        except TimeoutError:
+            pass
+        try:
+            workers = client.scheduler_info().get("workers", {})
+        except Exception as err:  # noqa: BLE001 - comm errors of several kinds
+            client.cancel(pending)
+            raise RuntimeError(f"the dask scheduler cannot be reached any more ({err}): the run stopped") from None
+        idle = idle + POLL if not workers else 0.0
+        if idle >= NO_WORKER_GRACE:
+            client.cancel(pending)
+            raise RuntimeError(f"the dask cluster has had no worker for {NO_WORKER_GRACE:g} s: the run stopped "
+                               f"with {done} of {total} chunks done")
 
 
 @dataclasses.dataclass(frozen=True)

@@ -13,10 +13,10 @@ import math
 import numpy as np
 import scipy.linalg
 
-from ._validation import finite_array, matrix, square_matrix
+from ._validation import finite_array, integer, matrix, square_matrix
 
 __all__ = ["DelaySystem", "DelayMargin", "plant_and_gain", "uncontrollable_mode", "check_stable_without_delay",
-           "clearly_stable"]
+           "clearly_stable", "random_loop"]
 
 
 def plant_and_gain(A, B, G):
@@ -215,3 +215,44 @@ class DelayMargin(tuple):
         if self.stable_for_all_delays:
             return f"stable for every delay ({self.method})"
         return f"tau_c = {self[0]:.6g} s, omega_c = {self[1]:.6g} rad/s ({self.method})"
+
+
+def random_loop(n, rank=1, seed=0):
+    """A delayed loop of any size for scaling studies and tests, in the spirit of ``control.rss``.
+
+    ``n / 2`` lightly damped oscillators (stiffnesses 1 to 4, damping 0.02, a random
+    non-symmetric coupling of size 0.3 that makes the larger chains flutter), closed by the
+    LQR gain (``Q = I``, ``R = I``) through ``rank`` random force inputs (``rank = n``: one
+    input per state, ``B = I``), so that ``A0 + A1`` is Hurwitz and ``rank(A1) = rank``.
+
+    Parameters
+    ----------
+    n : int
+        Even, in [2, 4096].
+    rank : int, optional
+        In [1, n / 2], or n.
+    seed : int, optional
+
+    Returns
+    -------
+    DelaySystem
+
+    Examples
+    --------
+    >>> s = random_loop(8, rank=1)
+    >>> s.n, int(np.linalg.matrix_rank(s.A1)), bool(np.linalg.eigvals(s.A0 + s.A1).real.max() < 0)
+    (8, 1, True)
+    """
+    n = integer("n", n, low=2, high=4096)
+    if n % 2:
+        raise ValueError(f"n must be even (n / 2 oscillators), got {n}")
+    rank = integer("rank", rank, low=1, high=n)
+    if n // 2 < rank < n:
+        raise ValueError(f"rank must be in [1, n / 2 = {n // 2}] or n = {n}, got {rank}")
+    rng = np.random.default_rng(integer("seed", seed, low=0))
+    m = n // 2
+    K = np.diag(np.linspace(1.0, 4.0, m)) + 0.3 * rng.standard_normal((m, m))
+    A = np.block([[np.zeros((m, m)), np.eye(m)], [-K, -0.02 * np.eye(m)]])
+    B = np.eye(n) if rank == n else np.vstack([np.zeros((m, rank)), rng.standard_normal((m, rank))])
+    X = scipy.linalg.solve_continuous_are(A, B, np.eye(n), np.eye(rank))
+    return DelaySystem.closed_loop(A, B, B.T @ X)
