@@ -17,6 +17,7 @@ from airfoil_delay import (
     sample_parameters,
     sobol_indices,
     state_space,
+    summarize_delay_margins,
 )
 from airfoil_delay import dispersion
 from airfoil_delay.system import DelaySystem
@@ -189,3 +190,80 @@ def test_a_notebook_run_on_a_local_cluster_gives_the_paper_numbers():
     there = paper.run("ext_dispersion_lqr", scheduler="local:2", **small).data
     np.testing.assert_array_equal(there.at.tau_c, here.at.tau_c)
     np.testing.assert_array_equal(there.over.tau_c, here.over.tau_c)
+
+
+# --- reduced on the workers (issue 24): counts, moments and a quantile sketch -------------------
+
+WIDE = {"k_h": ("uniform", 0.3), "k_alpha": ("uniform", 0.3), "m": ("normal", 0.05)}
+
+
+@pytest.mark.parametrize("V", [30.0, [30.0, 50.0]])
+def test_the_summary_is_the_samples_reduced(V):
+    """Exact flutter counts, moments to rounding and every quantile within the sketch's relative
+    accuracy of the sample of its rank; and any chunking gives the same counts."""
+    tau = np.array([0.0, 0.015, 0.025, 0.028, 0.03, 1.0])
+    full = sample_delay_margins(V, 1, WIDE, 5000, seed=3, progress=False)
+    s = summarize_delay_margins(V, 1, WIDE, 5000, seed=3, chunk=4096, tau=tau, progress=False)
+    t = full.tau_c
+    np.testing.assert_array_equal(s.flutter, (t[..., :, None] <= tau).sum(axis=-2))
+    np.testing.assert_allclose(s.mean, t.mean(axis=-1), rtol=1e-12)
+    np.testing.assert_allclose(s.variance, t.var(axis=-1, ddof=1), rtol=1e-9)
+    np.testing.assert_array_equal(s.unstable, (t == 0).sum(axis=-1))
+    q = np.linspace(0.0, 1.0, 41)
+    exact = np.moveaxis(np.quantile(t, q, axis=-1, method="lower"), 0, -1)
+    got = s.quantiles(q)
+    assert got.shape == exact.shape
+    rel = np.abs(got / exact - 1.0)
+    assert rel.max() <= dispersion.SKETCH_ACCURACY * (1 + 1e-9), rel.max()
+    assert (np.abs(got * (1 + 3 * dispersion.SKETCH_ACCURACY) / exact - 1) > dispersion.SKETCH_ACCURACY).all()
+    other = summarize_delay_margins(V, 1, WIDE, 5000, seed=3, chunk=65536, tau=tau, progress=False)
+    np.testing.assert_array_equal(other.counts, s.counts)
+    np.testing.assert_array_equal(other.flutter, s.flutter)
+    p, low, high = s.probability_of_flutter()
+    np.testing.assert_array_equal(p, full.probability_of_flutter(tau)[0])
+
+
+def test_a_hundred_million_cases_keep_the_client_memory_bounded(monkeypatch):
+    """The client's memory does not grow with n: 10^8 cases (the airfoil model replaced by a cheap
+    stand-in that draws tau_c from the blocks' seeds, so that the test is quick) peak at a few tens
+    of MB on the client, as 10^7 do; the gathered API refuses them, naming the reduced one."""
+    import tracemalloc
+
+    def fake(blocks, n, seed, spec, nominal, V, gains):
+        m = min((blocks[-1] + 1) * dispersion.BLOCK, n) - blocks[0] * dispersion.BLOCK
+        rng = np.random.default_rng([seed, blocks[0]])
+        return 0.028 * (1 + 0.05 * rng.standard_normal((len(V), m))), None
+
+    monkeypatch.setattr(dispersion, "_chunk", fake)
+    peaks = {}
+    for n in (10**7, 10**8):
+        tracemalloc.start()
+        s = summarize_delay_margins(30.0, 1, SEVEN, n, chunk=2**21, tau=[0.028], progress=False)
+        peaks[n] = tracemalloc.get_traced_memory()[1]
+        tracemalloc.stop()
+        assert s.n == n and s.finite == n and s.flutter[0] == pytest.approx(n / 2, rel=1e-2)
+    assert peaks[10**8] < 1.2 * peaks[10**7] + 1e6, peaks  # independent of n
+    assert peaks[10**8] < 2e8, peaks  # far below the 1 GB of the issue
+    with pytest.raises(ValueError, match="summarize_delay_margins"):
+        sample_delay_margins(30.0, 1, SEVEN, 10**8)
+
+
+def test_a_cluster_gives_the_same_summary(cluster_client):
+    here = summarize_delay_margins([25.0, 30.0], 1, SEVEN, 12000, seed=7, chunk=4096, tau=[0.02], progress=False)
+    there = summarize_delay_margins([25.0, 30.0], 1, SEVEN, 12000, seed=7, chunk=4096, tau=[0.02], progress=False,
+                                    client=cluster_client)
+    np.testing.assert_array_equal(there.counts, here.counts)
+    np.testing.assert_array_equal(there.mean, here.mean)  # merged in task order: the same rounding
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(tau=[-0.01]), "tau"),
+    (dict(spread={"k_h": ("samples", np.ones(10))}), "sample_delay_margins"),
+    (dict(n=10**13), "n must be"),
+    (dict(client=object()), "client"),
+])
+def test_the_summary_refuses_bad_input(kwargs, match):
+    args = dict(V=30.0, controller=1, spread={"k_h": ("uniform", 0.05)}, n=10)
+    args.update(kwargs)
+    with pytest.raises(ValueError, match=match):
+        summarize_delay_margins(args.pop("V"), args.pop("controller"), args.pop("spread"), args.pop("n"), **args)

@@ -29,6 +29,7 @@ __getattr__, __dir__, __all__ = _lazy.attach(__name__, {
     "spectrum": ["dde_roots"],
     "aerodynamics": ["JONES", "theodorsen", "theodorsen_laplace"],
     "unsteady": ["controlled_delay_margin", "delay_free_stable", "unsteady_roots"],
-    "dispersion": ["DelayMarginSamples", "SobolIndices", "sample_delay_margins", "sample_parameters",
+    "dispersion": ["DelayMarginSamples", "DelayMarginSummary", "SobolIndices", "sample_delay_margins",
+                   "sample_parameters", "summarize_delay_margins",
                    "sobol_indices"],
 })

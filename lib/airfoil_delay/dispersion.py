@@ -34,7 +34,8 @@ from .system import clearly_stable
 sobol_analysis = _lazy.load("SALib.analyze.sobol")
 sobol_design = _lazy.load("SALib.sample.sobol")
 
-__all__ = ["DelayMarginSamples", "sample_delay_margins", "sample_parameters", "SobolIndices", "sobol_indices",
+__all__ = ["DelayMarginSamples", "sample_delay_margins", "sample_parameters", "DelayMarginSummary",
+           "summarize_delay_margins", "SobolIndices", "sobol_indices",
            "check_spread", "BLOCK", "DISTRIBUTIONS"]
 
 #: Cases drawn from one seed of the SeedSequence (the unit of reproducibility).
@@ -375,6 +376,190 @@ def _run(client, func, tasks, kwargs, what, shown, keep):
         if nxt is not None:
             pending.append(client.submit(func, nxt, **kwargs, pure=False))
     return acc
+
+
+#: The range of tau_c (s) over which :class:`DelayMarginSummary` holds quantiles to its relative
+#: accuracy (values beyond it are counted in its end buckets), and that accuracy.
+SKETCH_RANGE, SKETCH_ACCURACY = (1e-9, 1e9), 1e-3
+_GAMMA = (1.0 + SKETCH_ACCURACY) / (1.0 - SKETCH_ACCURACY)
+_BUCKETS = int(math.ceil(math.log(SKETCH_RANGE[1] / SKETCH_RANGE[0]) / math.log(_GAMMA))) + 1
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class DelayMarginSummary:
+    """What :func:`summarize_delay_margins` keeps of many critical delays: counts, moments and a
+    mergeable quantile sketch, of a size independent of the number of cases.
+
+    The sketch is DDSketch's (Masson, Rim and Lee, *DDSketch: a fast and fully-mergeable
+    quantile sketch with relative-error guarantees*, PVLDB 12 (2019) 2195-2205): the positive
+    finite tau_c are counted in buckets ``(t0 g^(k-1), t0 g^k]``, ``g = (1 + a) / (1 - a)``, so that
+    every quantile is returned within the relative accuracy ``a =`` :data:`SKETCH_ACCURACY` of a
+    sample of that rank, and two summaries of disjoint cases merge by adding their counts.
+
+    Attributes
+    ----------
+    V : float or (S,) ndarray
+    n, seed : int
+    spread : dict
+    tau : (T,) ndarray
+        The delays (s) at which the flutter counts are exact.
+    flutter : ndarray (T,) or (S, T)
+        Cases with ``tau_c <= tau`` (unstable at that delay, or already without delay).
+    unstable, infinite : int or (S,) ndarray
+        Cases unstable without delay (tau_c = 0), and stable for every delay (tau_c = inf).
+    mean, variance : float or (S,) ndarray
+        Of the finite tau_c (zeros included), s and s^2 (nan where fewer than 1 or 2).
+    finite : int or (S,) ndarray
+        Their number.
+    counts : (B,) or (S, B) ndarray of int
+        The sketch's buckets (positive finite tau_c).
+    """
+
+    V: object
+    n: int
+    seed: int
+    spread: dict
+    tau: np.ndarray
+    flutter: np.ndarray
+    unstable: object
+    infinite: object
+    finite: object
+    mean: object
+    variance: object
+    counts: np.ndarray
+
+    def quantiles(self, q):
+        """tau_c at the levels ``q`` (in [0, 1]): the sample of rank ``floor(q (n - 1))`` (0, inf,
+        or within the relative accuracy :data:`SKETCH_ACCURACY` of it); shape ``(S,) + q.shape``
+        for several speeds."""
+        q = finite_array("q", q)
+        if np.any((q < 0) | (q > 1)):
+            raise ValueError(f"q (quantile levels) must be in [0, 1], got {q.min():g} .. {q.max():g}")
+        rank = np.floor(q * (self.n - 1)).astype(np.int64)
+        zero = np.asarray(self.unstable)[..., None]
+        cum = zero + np.cumsum(self.counts, axis=-1)  # (..., B)
+        flat = rank.reshape(-1)
+        k = np.stack([np.searchsorted(c, flat, side="right") for c in cum.reshape(-1, cum.shape[-1])])
+        k = k.reshape(cum.shape[:-1] + flat.shape)
+        t0 = SKETCH_RANGE[0]
+        value = 2.0 * t0 * _GAMMA ** k.astype(float) / (_GAMMA + 1.0)  # the bucket's relative midpoint
+        value = np.where(flat < zero, 0.0, np.where(k >= _BUCKETS, np.inf, value))
+        return value.reshape(cum.shape[:-1] + q.shape)
+
+    def probability_of_flutter(self, confidence=0.95):
+        """``P(tau_c <= tau)`` at the summary's delays ``tau``, with the simultaneous band of
+        :meth:`DelayMarginSamples.probability_of_flutter` (Dvoretzky-Kiefer-Wolfowitz)."""
+        confidence = finite_scalar("confidence", confidence, low=0.0, low_open=True, high=1.0, high_open=True)
+        p = self.flutter / self.n
+        eps = math.sqrt(math.log(2.0 / (1.0 - confidence)) / (2.0 * self.n))
+        return p, np.clip(p - eps, 0.0, 1.0), np.clip(p + eps, 0.0, 1.0)
+
+    @property
+    def nbytes(self):
+        """Bytes of its arrays: what a worker sends and the client keeps (independent of n)."""
+        return sum(np.asarray(getattr(self, f)).nbytes for f in ("tau", "flutter", "unstable", "infinite",
+                                                                 "finite", "mean", "variance", "counts"))
+
+    def __repr__(self):
+        return f"DelayMarginSummary(V={self.V!r}, n={self.n}, unstable={self.unstable!r}, kB={self.nbytes / 1e3:.0f})"
+
+
+def _summary_of(tau_c, tau):
+    """The parts of a summary of the margins ``tau_c`` (S, m) (a chunk), as a dict of arrays."""
+    finite = np.isfinite(tau_c)
+    count = finite.sum(axis=-1)
+    x = np.where(finite, tau_c, 0.0)
+    mean = x.sum(axis=-1) / np.maximum(count, 1)
+    m2 = (np.where(finite, tau_c - mean[:, None], 0.0) ** 2).sum(axis=-1)
+    positive = finite & (tau_c > 0)
+    t = np.clip(np.where(positive, tau_c, 1.0), *SKETCH_RANGE)
+    k = np.ceil(np.log(t / SKETCH_RANGE[0]) / math.log(_GAMMA)).astype(np.int64)
+    k = np.clip(k, 0, _BUCKETS - 1)
+    counts = np.zeros((tau_c.shape[0], _BUCKETS), dtype=np.int64)
+    for i in range(tau_c.shape[0]):
+        counts[i] = np.bincount(k[i][positive[i]], minlength=_BUCKETS)
+    flutter = (tau_c[:, :, None] <= tau[None, None, :]).sum(axis=1)
+    return dict(m=tau_c.shape[1], flutter=flutter, unstable=(tau_c == 0).sum(axis=-1),
+                infinite=np.isinf(tau_c).sum(axis=-1), finite=count, mean=mean, m2=m2, counts=counts)
+
+
+def _merge(a, b):
+    """Two summaries' parts of disjoint cases as one (Chan, Golub and LeVeque's update of the
+    moments; exact sums of the counts)."""
+    na, nb = a["finite"], b["finite"]
+    n = na + nb
+    delta = b["mean"] - a["mean"]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        w = np.where(n > 0, nb / np.maximum(n, 1), 0.0)
+    mean = a["mean"] + delta * w
+    m2 = a["m2"] + b["m2"] + delta ** 2 * na * w
+    out = {k: a[k] + b[k] for k in ("m", "flutter", "unstable", "infinite", "counts")}
+    out.update(finite=n, mean=mean, m2=m2)
+    return out
+
+
+def summarize_delay_margins(V, controller, spread, n, seed=0, client=None, params=None, chunk=65536,
+                            tau=(), progress=True):
+    """:func:`sample_delay_margins` reduced where it runs: counts, moments and a quantile sketch
+    instead of every tau_c, so that the client's memory is bounded whatever ``n``.
+
+    Each task (in process, or on a worker of ``client``) returns the :class:`DelayMarginSummary`
+    parts of its cases (a few hundred kB, of a size independent of ``chunk``); the client merges
+    them in task order as they come, with at most ``WINDOW`` tasks a worker in flight. The cases
+    are those of :func:`sample_delay_margins` with the same arguments (the same seed and blocks),
+    so counts and sketch agree with it exactly and the moments to rounding.
+
+    Parameters
+    ----------
+    V, controller, spread, seed, client, params, chunk, progress
+        As :func:`sample_delay_margins`; ``n`` in [1, 1e12].
+    tau : array_like, optional
+        Delays (s, >= 0) at which to count the cases that flutter exactly.
+
+    Returns
+    -------
+    DelayMarginSummary
+
+    Examples
+    --------
+    >>> s = summarize_delay_margins(30.0, 1, {"k_h": ("uniform", 0.05)}, 200, tau=[0.028])
+    >>> s.flutter.shape, bool(abs(float(s.mean) - 0.02797) < 1e-3), s.quantiles([0.0, 1.0]).shape
+    ((1,), True, (2,))
+    """
+    nominal = _params(params)
+    v = speeds(V)
+    if v.ndim > 1 or v.size == 0 or np.any(v <= 0):
+        raise ValueError("V must be a speed or a non-empty 1-D array of speeds, each > 0 m/s")
+    V_list = np.atleast_1d(v)
+    n = integer("n", n, low=1, high=10**12)
+    seed = integer("seed", seed, low=0)
+    chunk = integer("chunk", chunk, low=1, high=10**8)
+    tau = finite_array("tau", tau).reshape(-1)
+    if np.any(tau < 0):
+        raise ValueError(f"tau (delays at which to count flutter, s) must be >= 0, got {tau.min():g}")
+    if not isinstance(progress, (bool, np.bool_)):
+        raise ValueError(f"progress must be True or False, got {progress!r}")
+    if client is not None and not all(callable(getattr(client, a, None)) for a in ("submit", "scheduler_info")):
+        raise ValueError(f"client must be a dask.distributed.Client (or None: in process), got {client!r}")
+    spec = _spec(spread, n, nominal)
+    if any(kind == "samples" for kind, _ in spec.values()):
+        raise ValueError("a 'samples' spread holds its n values on the client already: use sample_delay_margins")
+    gains = _gains(V_list, controller, nominal)
+    parts = _run(client, _chunk_summary, _tasks(n, chunk),
+                 dict(n=n, seed=seed, spec=spec, nominal=nominal, V=V_list, gains=gains, tau=tau),
+                 f"tau_c of {n} airfoils, reduced", 2 if progress else math.inf, keep=_merge)
+    if parts["m"] != n:  # pragma: no cover - a lost or doubled chunk would show here
+        raise RuntimeError(f"{parts['m']} margins for {n} samples")
+    with np.errstate(invalid="ignore", divide="ignore"):
+        mean = np.where(parts["finite"] > 0, parts["mean"], np.nan)
+        var = np.where(parts["finite"] > 1, parts["m2"] / (parts["finite"] - 1), np.nan)
+
+    def at(x):  # one speed: its row (a number for the per-speed scalars)
+        return x if v.ndim else (x[0].item() if x.ndim == 1 else x[0])
+
+    return DelayMarginSummary(float(v) if v.ndim == 0 else V_list, n, seed, dict(spread), tau, at(parts["flutter"]),
+                              at(parts["unstable"]), at(parts["infinite"]), at(parts["finite"]), at(mean), at(var),
+                              at(parts["counts"]))
 
 
 #: Tasks a worker may have in flight (submitted, not yet taken by the client).
