@@ -633,8 +633,15 @@ def _reduced_pencil_z(B0, B1, r):
     # real in exact arithmetic (Ac is real); blocks (rho, sigma) of n x n to (M, r n, r n)
     X1 = X1.real.transpose(0, 1, 3, 2, 4).reshape(M, r * n, r * n)
     X2 = X2.real.transpose(0, 1, 3, 2, 4).reshape(M, r * n, r * n)
-    Id = np.broadcast_to(np.eye(r * n), X1.shape)
-    z[good] = _linear_pencil_z(np.block([[Id - X1, -X2], [X2, X1]]), np.block([[X1, X2], [-X2, Id - X1]]))
+    # det(I + D(z) M) = 0 is the linear pencil [[I + y X1, y X2], [-y X2, (1 + y) I - y X1]], y = z - 1;
+    # the Cayley map z = (1 + w) / (1 - w) (unit circle to imaginary axis) makes it I + w K,
+    # K = [[Y, Z], [-Z, -Y]] (Y = 2 X1 - I, Z = 2 X2), similar to [[0, Y - Z], [Y + Z, 0]]: the
+    # eigenvalues of K are +-sqrt(eig((Y - Z)(Y + Z))), a standard problem of half the order
+    # (r n), and a crossing z = (kappa - 1) / (kappa + 1) is one where that eigenvalue kappa^2 is real < 0.
+    Y, Z = 2.0 * X1 - np.eye(r * n), 2.0 * X2
+    kappa = np.sqrt(np.linalg.eigvals((Y - Z) @ (Y + Z)).astype(complex))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        z[good] = np.concatenate([(kappa - 1.0) / (kappa + 1.0), (kappa + 1.0) / (kappa - 1.0)], axis=-1)
     return z
 
 
