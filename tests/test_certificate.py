@@ -9,7 +9,7 @@ import zlib
 
 import numpy as np
 import pytest
-from airfoil_delay import DelaySystem, certificate, delay, design_lqr, join_gain, state_space
+from airfoil_delay import DelaySystem, certificate, delay, design_lqr, join_gain, random_loop, state_space
 from airfoil_delay.delay import default_omega_range, delay_margin_exact, frequency_sweep
 from airfoil_delay.paper.published import load_table
 from airfoil_delay.spectrum import dde_roots
@@ -220,3 +220,18 @@ def test_stable_for_every_delay_needs_the_whole_sweep():
     tau, omega = delay_margin_exact([[-1.0]], [[-1.1]])
     assert omega == pytest.approx(math.sqrt(1.1 ** 2 - 1), rel=1e-12)
     assert tau == pytest.approx(math.acos(-1 / 1.1) / omega, rel=1e-12)
+
+
+def test_newton_by_the_trace_takes_the_steps_of_the_determinants(monkeypatch):
+    """Above _JACOBI_N states Newton's derivatives come from trace(M^-1 M') (O(n^3)); from a
+    perturbed root both forms converge to the same root."""
+    A0, A1 = random_loop(12, rank=1, seed=3)
+    c, B0, B1 = delay._normalise(A0, A1)
+    m = delay_margin_exact(A0, A1)
+    start = (np.array([m.omega_c / c * (1 + 1e-4)]), np.array([m.tau_c * c * (1 - 1e-4)]))
+    monkeypatch.setattr(certificate, "_JACOBI_N", 100)
+    by_det = certificate.newton(B0[None], B1[None], *start)
+    monkeypatch.setattr(certificate, "_JACOBI_N", 0)
+    by_trace = certificate.newton(B0[None], B1[None], *start)
+    for a, b, exact in zip(by_det, by_trace, (m.omega_c / c, m.tau_c * c)):
+        assert a[0] == pytest.approx(exact, rel=1e-12) and b[0] == pytest.approx(exact, rel=1e-12)

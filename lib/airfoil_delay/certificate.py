@@ -63,6 +63,11 @@ _MAX_SAMPLES = 4000
 _CHUNK = 8192
 
 
+#: Up to this order Newton's derivatives are determinants with a column replaced (exact at a
+#: singular matrix); above it, F' / F = trace(M^-1 M') (one inverse, the step being the same).
+_JACOBI_N = 8
+
+
 def newton(B0, B1, omega, tau, max_iter=20):
     """Newton's method on Re F = Im F = 0, ``F(omega, tau) = det(j omega I - B0 - B1 exp(-j omega tau))``,
     for many ``(omega, tau)`` at once, each with its own ``B0[k]``, ``B1[k]``. A point stops once a
@@ -77,7 +82,12 @@ def newton(B0, B1, omega, tau, max_iter=20):
             b0, b1 = (B0, B1) if a.size == w.size else (B0[a], B1[a])
             wa, ta = w[a, None, None], t[a, None, None]
             E1 = b1 * np.exp(-1j * wa * ta)
-            F, (Fw, Ft) = det_and_derivatives(wa * jeye - b0 - E1, (jeye + 1j * ta * E1, 1j * wa * E1))
+            M, Mw, Mt = wa * jeye - b0 - E1, jeye + 1j * ta * E1, 1j * wa * E1
+            if n <= _JACOBI_N:
+                F, (Fw, Ft) = det_and_derivatives(M, (Mw, Mt))
+            else:  # F' / F = tr(M^-1 M'): the same step, O(n^3) instead of 2 n + 1 determinants
+                Mi = inverse(M)
+                F, Fw, Ft = np.ones(M.shape[0]), np.einsum("kij,kji->k", Mi, Mw), np.einsum("kij,kji->k", Mi, Mt)
             det = Fw.real * Ft.imag - Ft.real * Fw.imag  # the 2 x 2 real system [Re; Im] J step = -F
             step_w = (Ft.real * F.imag - F.real * Ft.imag) / det
             step_t = (F.real * Fw.imag - Fw.real * F.imag) / det

@@ -611,17 +611,32 @@ def _reduced_pencil_z(B0, B1, r):
     ill-conditioned (above :data:`_EIGENBASIS_COND`), the dense form (:func:`_reduced_pencil_z_dense`).
     """
     N, n, _ = B0.shape
-    U, s, Vh = np.linalg.svd(B1)
-    U, V = U[..., :r] * s[:, None, :r], Vh[:, :r, :]
     z = np.full((N, 2 * n * r), complex(np.nan, np.nan))
-    lam, S = np.linalg.eig(B0 + B1)
-    P, cond = _inverse_and_condition(S)
-    good = cond < _EIGENBASIS_COND
+    good, Y, Z = _cayley_blocks(B0, B1, r)
     if not good.all():
         bad = np.flatnonzero(~good)
         z[bad] = _reduced_pencil_z_dense(B0[bad], B1[bad], r)
-    if not good.any():
-        return z
+    if good.any():
+        # det(I + D(z) M) = 0 is the linear pencil [[I + y X1, y X2], [-y X2, (1 + y) I - y X1]], y = z - 1;
+        # the Cayley map z = (1 + w) / (1 - w) (unit circle to imaginary axis) makes it I + w K,
+        # K = [[Y, Z], [-Z, -Y]] (Y = 2 X1 - I, Z = 2 X2), similar to [[0, Y - Z], [Y + Z, 0]]: the
+        # eigenvalues of K are +-sqrt(eig((Y - Z)(Y + Z))), a standard problem of half the order (r n),
+        # and a crossing z = (kappa - 1) / (kappa + 1) is one where that eigenvalue kappa^2 is real < 0.
+        kappa = np.sqrt(np.linalg.eigvals((Y - Z) @ (Y + Z)).astype(complex))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            z[good] = np.concatenate([(kappa - 1.0) / (kappa + 1.0), (kappa + 1.0) / (kappa - 1.0)], axis=-1)
+    return z
+
+
+def _cayley_blocks(B0, B1, r):
+    """``(good, Y, Z)``: the cases whose closed-loop eigenbasis is usable (N,) and their blocks
+    ``Y = 2 X1 - I``, ``Z = 2 X2`` (good cases, r n x r n) of :func:`_reduced_pencil_z`."""
+    N, n, _ = B0.shape
+    U, s, Vh = np.linalg.svd(B1)
+    U, V = U[..., :r] * s[:, None, :r], Vh[:, :r, :]
+    lam, S = np.linalg.eig(B0 + B1)
+    P, cond = _inverse_and_condition(S)
+    good = cond < _EIGENBASIS_COND
     lam, S, P, U, V = lam[good], S[good], P[good], U[good], V[good]
     M = S.shape[0]
     Ut, Vt = P @ U, V @ S  # (M, n, r), (M, r, n)
@@ -633,16 +648,7 @@ def _reduced_pencil_z(B0, B1, r):
     # real in exact arithmetic (Ac is real); blocks (rho, sigma) of n x n to (M, r n, r n)
     X1 = X1.real.transpose(0, 1, 3, 2, 4).reshape(M, r * n, r * n)
     X2 = X2.real.transpose(0, 1, 3, 2, 4).reshape(M, r * n, r * n)
-    # det(I + D(z) M) = 0 is the linear pencil [[I + y X1, y X2], [-y X2, (1 + y) I - y X1]], y = z - 1;
-    # the Cayley map z = (1 + w) / (1 - w) (unit circle to imaginary axis) makes it I + w K,
-    # K = [[Y, Z], [-Z, -Y]] (Y = 2 X1 - I, Z = 2 X2), similar to [[0, Y - Z], [Y + Z, 0]]: the
-    # eigenvalues of K are +-sqrt(eig((Y - Z)(Y + Z))), a standard problem of half the order
-    # (r n), and a crossing z = (kappa - 1) / (kappa + 1) is one where that eigenvalue kappa^2 is real < 0.
-    Y, Z = 2.0 * X1 - np.eye(r * n), 2.0 * X2
-    kappa = np.sqrt(np.linalg.eigvals((Y - Z) @ (Y + Z)).astype(complex))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        z[good] = np.concatenate([(kappa - 1.0) / (kappa + 1.0), (kappa + 1.0) / (kappa - 1.0)], axis=-1)
-    return z
+    return good, 2.0 * X1 - np.eye(r * n), 2.0 * X2
 
 
 def _linear_pencil_z(A, Bm):

@@ -221,7 +221,9 @@ def random_loop(n, rank=1, seed=0):
     """A delayed loop of any size for scaling studies and tests, in the spirit of ``control.rss``.
 
     ``n / 2`` lightly damped oscillators (stiffnesses 1 to 4, damping 0.02, a random
-    non-symmetric coupling of size 0.3 that makes the larger chains flutter), closed by the
+    non-symmetric coupling ``0.3 / sqrt(n / 2)`` times a standard normal matrix, whose norm,
+    about 0.6, does not grow with n, and which makes the chains of 32 states and more flutter
+    in a few modes), closed by the
     LQR gain (``Q = I``, ``R = I``) through ``rank`` random force inputs (``rank = n``: one
     input per state, ``B = I``), so that ``A0 + A1`` is Hurwitz and ``rank(A1) = rank``.
 
@@ -251,7 +253,7 @@ def random_loop(n, rank=1, seed=0):
         raise ValueError(f"rank must be in [1, n / 2 = {n // 2}] or n = {n}, got {rank}")
     rng = np.random.default_rng(integer("seed", seed, low=0))
     m = n // 2
-    K = np.diag(np.linspace(1.0, 4.0, m)) + 0.3 * rng.standard_normal((m, m))
+    K = np.diag(np.linspace(1.0, 4.0, m)) + 0.3 / math.sqrt(m) * rng.standard_normal((m, m))
     A = np.block([[np.zeros((m, m)), np.eye(m)], [-K, -0.02 * np.eye(m)]])
     B = np.eye(n) if rank == n else np.vstack([np.zeros((m, rank)), rng.standard_normal((m, rank))])
     X = scipy.linalg.solve_continuous_are(A, B, np.eye(n), np.eye(rank))
