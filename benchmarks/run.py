@@ -1,5 +1,11 @@
 """Benchmarks of the companion (``make bench``): timings are printed, never asserted.
 
+The first block is issue 24's table: every case as a ratio to its numerical floor measured in
+the same run, in alternation (the batched eigenvalues of the reduced pencils' standard matrices,
+the raw LAPACK pencil, the half-order matrices the code actually solves), a scaling table over
+``random_loop`` sizes with its fitted growth exponent, the Monte Carlo's rate against the
+floor's, and the cost of the imports in a fresh interpreter.
+
 Each figure is the best of several repeats, so that a busy machine inflates it less; the
 delay margins are also given as ratios to a baseline measured in the same run (the
 generalized eigenproblem of the 2 n^2 pencil, built beforehand, by ``scipy.linalg.eig``), the
@@ -8,6 +14,8 @@ DOP853, and against jitcdde where it is installed: it is never a dependency), wh
 machine distorts less than seconds. Run with OPENBLAS_NUM_THREADS=1 (``make bench`` sets it).
 """
 import math
+import subprocess
+import sys
 import time
 
 import distributed
@@ -19,12 +27,15 @@ from airfoil_delay import (
     eigenvalues,
     flutter_speed,
     frequency_crossing,
+    lqr_gain,
     paper_poles,
+    random_loop,
     sample_delay_margins,
     state_space,
+    summarize_delay_margins,
 )
 from airfoil_delay.certificate import certify_crossings
-from airfoil_delay.delay import _normalise, delay_margin_exact, frequency_sweep
+from airfoil_delay.delay import _cayley_blocks, _normalise, delay_margin_exact, frequency_sweep
 from airfoil_delay.hybrid import critical_delay_hybrid
 from airfoil_delay.paper import clear_caches, reproduce
 from airfoil_delay.paper.studies import parametric_data
@@ -127,8 +138,129 @@ def _dispersion_rows():
     return rows
 
 
-def main():
+def interleaved(project, floor, rounds=7, number=1):
+    """Best times of ``project`` and ``floor`` measured in alternation (a busy machine slows both
+    alike), and their ratio."""
+    tp, tf = [], []
+    for _ in range(rounds):
+        tp.append(best(project, repeat=1, number=number))
+        tf.append(best(floor, repeat=1, number=number))
+    return min(tp), min(tf), min(tp) / min(tf)
+
+
+def _lqr_stack(N=600, infinite=0.0, seed=0):
+    """N random-Q LQR loops of the airfoil at 25-60 m/s (Q = diag(10^U(-2, 3))); a fraction
+    ``infinite`` of them stable for every delay (below flutter, a light gain)."""
+    rng = np.random.default_rng(seed)
+    A0s, A1s = [], []
+    for k in range(N):
+        inf = infinite > 0 and k % round(1 / infinite) == 0
+        A, B = state_space(rng.uniform(10, 20) if inf else rng.uniform(25, 60))
+        Q = np.diag(10 ** rng.uniform(-2, 3, 4)) * (1e-4 if inf else 1.0)
+        G = lqr_gain(A, B, Q, np.eye(2) * (100.0 if inf else 1.0))
+        A0s.append(A)
+        A1s.append(-B @ G)
+    return np.array(A0s), np.array(A1s)
+
+
+def _reduced_matrices(A0, A1):
+    """The standard matrices of the reduced pencils (N, 2 n r, 2 n r), K = [[Y, Z], [-Z, -Y]] of
+    :func:`airfoil_delay.delay._reduced_pencil_z`, and their half-order forms (Y - Z)(Y + Z)."""
+    c, B0, B1 = _normalise(A0, A1)
+    r = int(np.linalg.matrix_rank(B1[0]))
+    good, Y, Z = _cayley_blocks(B0, B1, r)
+    return np.block([[Y, Z], [-Z, -Y]]), (Y - Z) @ (Y + Z)
+
+
+def _scaling_rows():
+    """delay_margin_exact, one case of each size, against its own reduced eigenproblem."""
+    rows, fits = [], {}
+    for label, ranks in (("rank 1", lambda n: 1), ("full rank", lambda n: n)):
+        sizes = (4, 8, 16, 32, 64) if label == "rank 1" else (4, 8, 16, 32)
+        times = []
+        for n in sizes:
+            A0, A1 = random_loop(n, ranks(n))
+            K, half = _reduced_matrices(A0[None], A1[None])
+            cert = delay_margin_exact(A0, A1)  # warm, and a check that it certifies
+            tp, tf, ratio = interleaved(lambda: delay_margin_exact(A0, A1), lambda: np.linalg.eigvals(K),
+                                        rounds=3 if n >= 32 else 5)
+            times.append(tp)
+            th = best(lambda: np.linalg.eigvals(half), repeat=3)
+            rows.append((f"  n = {n:2d}, {label}: tau_c = {cert.tau_c:.6g} s", tp,
+                         f"{ratio:6.1f} x its reduced eigenproblem (eigvals {K.shape[-1]} x {K.shape[-1]}, "
+                         f"{tf * 1e3:.2f} ms); {tp / th:6.1f} x the half-order one solved ({th * 1e3:.2f} ms)"))
+        big = [i for i, n in enumerate(sizes) if n >= 16]
+        slope = np.polyfit(np.log([sizes[i] for i in big]), np.log([times[i] for i in big]), 1)[0]
+        rows.append((f"  growth exponent, {label}, n = {sizes[big[0]]} to {sizes[-1]}", math.nan,
+                     f"t ~ n^{slope:.2f} (target <= 3.5)"))
+    return rows
+
+
+def _import_rows():
+    """Seconds a fresh interpreter takes for each import (best of 3; the interpreter alone subtracted)."""
+    def cost(code):
+        out = []
+        for _ in range(3):
+            start = time.perf_counter()
+            subprocess.run([sys.executable, "-c", code], check=True)
+            out.append(time.perf_counter() - start)
+        return min(out)
+
+    bare = cost("pass")
     rows = []
+    for what, code in (("import airfoil_delay", "import airfoil_delay"),
+                       ("  and the first use of delay_margin_exact (NumPy, SciPy)",
+                        "import airfoil_delay; airfoil_delay.delay_margin_exact"),
+                       ("  and the first LQR design (python-control)",
+                        "import airfoil_delay; airfoil_delay.design_lqr(30.0)"),
+                       ("import airfoil_delay.paper (matplotlib)", "import airfoil_delay.paper")):
+        t = cost(code) - bare
+        rows.append((what, t, "target <= 0.5 s" if what == "import airfoil_delay" else ""))
+    return rows
+
+
+def _floor_rows():
+    """Issue 24's table: each case as a ratio to its numerical floor, measured in the same run."""
+    rows = [("ratios to the numerical floor (interleaved rounds, best of each)", math.nan, "")]
+    for label, frac in (("600 random-Q LQR", 0.0), ("600, of which 10 % stable for every delay", 0.1)):
+        A0, A1 = _lqr_stack(600, frac)
+        K, half = _reduced_matrices(A0, A1)
+        N = len(A0)
+        tp, tf, ratio = interleaved(lambda: delay_margin_exact(A0, A1), lambda: np.linalg.eigvals(K))
+        th = best(lambda: np.linalg.eigvals(half), repeat=5)
+        rows.append((f"  batched margins, n = 4, {label}, per case", tp / N,
+                     f"{ratio:5.2f} x batched eigvals of the (N, 16, 16) reduced matrices ({tf / N * 1e6:.1f} us; "
+                     f"target <= 1.5 x); {tp / th:5.2f} x those of half order, 8 x 8, that the code solves"))
+    A0, A1 = design_lqr(30.0).system
+    P, Q = _pencil(A0, A1)
+    K, half = _reduced_matrices(A0[None], A1[None])
+    tp, tf, ratio = interleaved(lambda: delay_margin_exact(A0, A1),
+                                lambda: dggev(P, Q, compute_vl=0, compute_vr=0), number=20)
+    _, te, ratio_e = interleaved(lambda: delay_margin_exact(A0, A1), lambda: np.linalg.eigvals(K[0]), number=20)
+    rows.append(("  single margin, n = 4 (LQR case 1, 30 m/s)", tp,
+                 f"{ratio:5.2f} x dggev of its 32 x 32 pencil; {tp / te:5.2f} x eigvals of its 16 x 16 reduced matrix"))
+    rows += _scaling_rows()
+    G = design_lqr(30.0).G
+    rows.append(("  exact-C(k) margin, V = 30 m/s (argument principle + sweep; the Jones-pencil path is not built)",
+                 best(lambda: controlled_delay_margin(30.0, G, aero="theodorsen"), repeat=3), ""))
+    spread = {f: ("uniform", 0.05) for f in ("k_h", "k_alpha", "m", "I_cg", "x_cg", "c_h", "c_alpha")}
+    n_mc = 20_000
+    A0, A1 = _lqr_stack(n_mc // 10)
+    K, _ = _reduced_matrices(A0, A1)
+    tp, tf, _ = interleaved(lambda: sample_delay_margins(30.0, 1, spread, n_mc, progress=False),
+                            lambda: [np.linalg.eigvals(K) for _ in range(10)], rounds=3)
+    rows.append((f"  Monte Carlo in process, {n_mc:,} airfoils", tp,
+                 f"{n_mc / tp:,.0f} cases/s; the floor {n_mc / tf:,.0f}/s: {tf / tp:4.2f} x the floor's rate (target >= 0.6)"))
+    s = summarize_delay_margins(30.0, 1, spread, 1, progress=False)
+    rows.append(("  Monte Carlo reduced on the workers: what a task returns and the client keeps", math.nan,
+                 f"{s.nbytes / 1e3:.0f} kB a speed, whatever n (10^8 cases: tests/test_dispersion.py, "
+                 "client peak 90 MB)"))
+    rows += _import_rows()
+    return rows
+
+
+def main():
+    rows = _floor_rows()
     speeds = np.linspace(0, 60, 10_000)
     t_vec = best(lambda: eigenvalues(speeds))
     t_loop = best(lambda: [eigenvalues(v) for v in speeds[:1000]], repeat=3) * 10

@@ -340,7 +340,7 @@ def test_how_do_i_recipes_run(tmp_path, monkeypatch, capsys):
     main guard is what lets the spawned workers import it without rerunning the study)."""
     recipes = (ROOT / "docs" / "recipes.md").read_text(encoding="utf-8")
     blocks = re.findall(r"```python\n(.*?)```", recipes, re.S)
-    assert len(blocks) == 7
+    assert len(blocks) == 8
     monkeypatch.chdir(tmp_path)
     scripts = [b for b in blocks if b.startswith("# my_study.py")]
     assert len(scripts) == 1 and 'if __name__ == "__main__":' in scripts[0]
@@ -351,6 +351,7 @@ def test_how_do_i_recipes_run(tmp_path, monkeypatch, capsys):
     assert "V = 60 m/s: tau_c = " in out and "V_f = 21.40 m/s" in out and "h decays at -" in out
     assert "theodorsen: V_f = 23.50 m/s" in out and "(theodorsen sweep)" in out and "P(flutter at 25 ms) = " in out
     assert "V = 30 m/s: tau_c = 0.027966 s, paper 0.028 (printed precision)" in out
+    assert re.search(r"20000 airfoils kept in 1\d\d kB: median tau_c 0\.02\d\d s, P\(flutter at 25 ms\) = 0\.\d{3}", out)
     assert (tmp_path / "my_response.png").stat().st_size > 10_000
     table = (tmp_path / "table6.csv").read_text(encoding="utf-8").splitlines()
     assert table[0].startswith("V,order,order paper,order class,tau_c (s),") and len(table) == 37
