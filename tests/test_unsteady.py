@@ -196,3 +196,32 @@ def test_bad_input_names_the_argument():
     with pytest.raises(ValueError, match="aero"):
         flutter_speed(aero="vortex")
     assert JONES == ((0.165, 0.0455), (0.335, 0.3))
+
+
+def test_the_guided_exact_margin_is_the_dense_sweeps():
+    """Issue 24: the exact-C(k) margin guided by Jones' crossings is the dense sweep's, to 1e-12,
+    at every speed of Table 4; a guide that points elsewhere sends it back to the dense sweep."""
+    gains = [(V, design_lqr(V).G) for V in range(25, 61, 5)]
+    guided = [controlled_delay_margin(V, G, aero="theodorsen") for V, G in gains]
+    saved = dict(unsteady._GUIDES)
+    unsteady._GUIDES.clear()
+    try:
+        dense = [controlled_delay_margin(V, G, aero="theodorsen") for V, G in gains]
+    finally:
+        unsteady._GUIDES.update(saved)
+    for a, b in zip(guided, dense):
+        assert a.tau_c == pytest.approx(b.tau_c, rel=1e-12) and a.omega_c == pytest.approx(b.omega_c, rel=1e-12)
+
+
+def test_a_misleading_guide_falls_back_to_the_dense_sweep(monkeypatch):
+    G = design_lqr(30.0).G
+    right = controlled_delay_margin(30.0, G, aero="theodorsen")
+    calls = []
+
+    def wrong(A0, A1):
+        calls.append(1)
+        return np.array([[3.0 * right.omega_c, right.tau_c]])  # one crossing, at the wrong frequency
+
+    monkeypatch.setattr(unsteady, "pencil_crossings", wrong)
+    misled = controlled_delay_margin(30.0, G, aero="theodorsen")
+    assert calls and misled.tau_c == pytest.approx(right.tau_c, rel=1e-12)

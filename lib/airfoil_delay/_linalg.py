@@ -1,7 +1,7 @@
 """Small linear-algebra pieces shared by the Newton refinements of Eq. (24)."""
 import numpy as np
 
-__all__ = ["det_and_derivatives", "kron_sum", "inverse"]
+__all__ = ["det_and_derivatives", "kron_sum", "inverse", "eigvals2"]
 
 
 def det_and_derivatives(M, dMs):
@@ -47,3 +47,15 @@ def kron_sum(X):
     eye = np.eye(n)
     K = X[..., :, None, :, None] * eye[:, None, :] + eye[:, None, :, None] * X[..., None, :, None, :]
     return K.reshape(X.shape[:-2] + (n * n, n * n))
+
+
+def eigvals2(K):
+    """Eigenvalues of 2 x 2 stacks ``K`` (..., 2, 2), shape (..., 2), the larger in modulus first:
+    the roots of ``z^2 - tr z + det`` in closed form, the smaller one as ``det / larger`` (no
+    cancellation); numpy's general solver costs a LAPACK call a matrix."""
+    a, b, c, d = K[..., 0, 0], K[..., 0, 1], K[..., 1, 0], K[..., 1, 1]
+    m, root = (a + d) / 2, np.sqrt(((a - d) / 2) ** 2 + b * c + 0j)
+    big = np.where(np.abs(m + root) >= np.abs(m - root), m + root, m - root)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        small = np.where(big != 0, (a * d - b * c) / big, 0.0)
+    return np.stack([big, small], axis=-1)

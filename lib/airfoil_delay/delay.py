@@ -27,12 +27,12 @@ import numpy as np
 from scipy.linalg.lapack import dgebal, dggev
 from scipy.optimize import brentq
 
-from ._linalg import inverse, kron_sum
+from ._linalg import eigvals2, inverse, kron_sum
 from .certificate import ROOT_RESIDUAL, certify_crossings, crossing_frequency_bounds, newton, polish, residuals
 from ._validation import finite_array, finite_scalar, integer
 from .system import DelayMargin, DelaySystem, check_stable_without_delay
 
-__all__ = ["FrequencySweep", "frequency_sweep", "frontier", "delay_margin_exact", "unit_crossings",
+__all__ = ["FrequencySweep", "frequency_sweep", "frontier", "delay_margin_exact", "pencil_crossings", "unit_crossings",
            "characteristic_newton", "default_omega_range", "READINGS"]
 
 _TWO_PI = 2.0 * math.pi
@@ -138,13 +138,8 @@ def _mu(A0, A1, omega, rank=None):
     K = V @ np.linalg.solve(M, np.broadcast_to(U, M.shape[:-1] + U.shape[-1:]))
     if K.shape[-1] == 1:
         return K[..., 0]
-    if K.shape[-1] == 2:  # roots of z^2 - tr z + det, the larger one first (no cancellation)
-        a, b, c, d = K[..., 0, 0], K[..., 0, 1], K[..., 1, 0], K[..., 1, 1]
-        m, root = (a + d) / 2, np.sqrt(((a - d) / 2) ** 2 + b * c)
-        big = np.where(np.abs(m + root) >= np.abs(m - root), m + root, m - root)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            small = np.where(big != 0, (a * d - b * c) / big, 0.0)
-        return np.stack([big, small], axis=-1)
+    if K.shape[-1] == 2:
+        return eigvals2(K)
     return np.linalg.eigvals(K)
 
 
@@ -425,9 +420,10 @@ def _full_pencil_z(B0, B1):
     return np.divide(alphar + 1j * alphai, beta, out=z, where=beta != 0)
 
 
-def _crossings(B0, B1, z):
+def _crossings(B0, B1, z, every=False):
     """Verified crossings of normalised cases (N, n, n) from their pencil eigenvalues z (N, K)
-    (nan or inf: none): per case the smallest verified delay and its frequency (inf, nan: none).
+    (nan or inf: none): per case the smallest verified delay and its frequency (inf, nan: none);
+    ``every``: all of them, as ``(case, omega, tau)`` arrays.
 
     A crossing ``(omega, tau)`` gives ``z = exp(-j omega tau)`` and its conjugate, the one with
     an eigenvalue ``j omega`` of ``B0 + z B1``, the other ``-j omega``: only the half Im z >= 0
@@ -438,13 +434,13 @@ def _crossings(B0, B1, z):
     best_t, best_w = np.full(N, math.inf), np.full(N, math.nan)
     case, col = np.nonzero((np.abs(np.abs(z) - 1.0) < _WINDOW) & (z.imag >= -_SAME_Z))  # nan, inf: False
     if case.size == 0:
-        return best_t, best_w
+        return (case, np.empty(0), np.empty(0)) if every else (best_t, best_w)
     zk = z[case, col]
     lam = np.linalg.eigvals(B0[case] + zk[:, None, None] * B1[case])  # (K, n)
     big = np.maximum(1.0, np.abs(lam))
     kc, kl = np.nonzero((np.abs(lam.imag) > 1e-12 * big) & (np.abs(lam.real) <= _WINDOW * big))
     if kc.size == 0:
-        return best_t, best_w
+        return (kc, np.empty(0), np.empty(0)) if every else (best_t, best_w)
     which, zc, s = case[kc], zk[kc], lam[kc, kl]
     w = np.abs(s.imag)
     t = np.mod(-np.angle(zc) * np.sign(s.imag), _TWO_PI) / w
@@ -455,10 +451,41 @@ def _crossings(B0, B1, z):
         w, t = w.copy(), t.copy()
         w[redo], t[redo], verified[redo] = polish(b0[redo], b1[redo], w[redo], t[redo])
     wv, tv, ww = which[verified], t[verified], w[verified]
+    if every:
+        return wv, ww, tv
     np.minimum.at(best_t, wv, tv)  # the smallest verified delay of each case, and its frequency
     hit = tv == best_t[wv]
     best_w[wv[hit]] = ww[hit]
     return best_t, best_w
+
+
+def pencil_crossings(A0, A1):
+    """Every imaginary-axis root the Chen-Gu-Nett pencil finds, verified, with no completeness claim.
+
+    Returns
+    -------
+    (K, 2) ndarray
+        ``(omega, tau)`` of each crossing (rad/s, s: the smallest delay giving a root at
+        ``j omega``), by increasing tau; each a verified root of Eq. (24). Unlike
+        :func:`delay_margin_exact`, nothing proves that the pencil missed none: these are
+        starting points (for a model close to this one, say), not a margin.
+
+    Examples
+    --------
+    >>> pencil_crossings([[-1.0]], [[-2.0]]).round(6).tolist()   # x' = -x - 2 x(t - tau)
+    [[1.732051, 1.2092]]
+    """
+    A0, A1 = DelaySystem(A0, A1)
+    if not np.any(A1):
+        return np.empty((0, 2))
+    c, B0, B1 = _normalise(A0, A1)
+    r = int(np.linalg.matrix_rank(B1))
+    z = _reduced_pencil_z(B0[None], B1[None], r)
+    if np.isnan(z).all():
+        z = _full_pencil_z(B0, B1)[None]
+    _, w, t = _crossings(B0[None], B1[None], z, every=True)
+    out = np.unique(np.round(np.stack([w * c, t / c], axis=-1), 12), axis=0)  # a root once
+    return out[np.argsort(out[:, 1])]
 
 
 def _certified(A0, A1, tau, omega, rtol):

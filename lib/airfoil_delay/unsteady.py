@@ -11,9 +11,13 @@ what they do on the unsteady plant, for every model of :data:`airfoil_delay.mode
   makes ``-exp(j omega tau)`` an eigenvalue ``mu`` of ``D(j omega)^-1 M (g + j omega f)``
   (2 x 2), so crossings are where ``|mu| = 1``, found on the sorted moduli (independent of
   the solver's order) and refined by Brent's method, as :func:`airfoil_delay.delay.frequency_sweep`.
-  The loop without delay must be stable; on the exact model this is certified by the
-  argument principle (the phase of ``det(D(j omega) + M (g + j omega f))`` must rise by
-  exactly 2 pi from 0 to infinity: no root in the right half-plane).
+  The sweep is guided by the crossings of Jones' model (its pencil gives every one): a coarse
+  grid, dense about them, refined where |mu| moves fast; the dense sweep decides wherever the
+  two models' crossings do not pair up (a resolution rule, not a bound on what a grid can
+  miss: the dense sweep's own grid has none either). The loop without delay must be stable;
+  on the exact model this is checked by the argument principle (the phase of
+  ``det(D(j omega) + M (g + j omega f))`` must rise by exactly 2 pi from 0 to infinity: no
+  root in the right half-plane), on a grid refined wherever the phase turns by more than pi/8.
 * :func:`unsteady_roots` -- the oscillatory roots of ``det D(s) = 0`` (Fig. 2's curves) on
   the exact model, with Theodorsen's function continued to the Laplace variable, by Newton's
   method from the roots of R. T. Jones' model.
@@ -22,9 +26,9 @@ import math
 
 import numpy as np
 
-from ._linalg import det_and_derivatives
+from ._linalg import det_and_derivatives, eigvals2
 from ._validation import finite_scalar, integer, matrix, speeds
-from .delay import delay_margin_exact, unit_crossings
+from .delay import delay_margin_exact, pencil_crossings, unit_crossings
 from .model import _aero, _params, aerodynamic_parts, dynamic_matrix, state_space, structural_matrices
 from .system import DelayMargin, DelaySystem
 
@@ -117,25 +121,68 @@ def delay_free_stable(V, G, params=None, aero="theodorsen", n_omega=20001):
     return unstable == 0
 
 
+#: A state-space model whose crossings guide the sweep of a frequency-domain one (its approximation).
+_GUIDES = {"theodorsen": "jones"}
+#: The guided sweep: a coarse geometric grid, dense grids of GUIDE_POINTS about each crossing of
+#: the guide (from GUIDE_SPAN^-1 to GUIDE_SPAN times its frequency), refined where |mu| moves fast.
+COARSE_POINTS, GUIDE_POINTS, GUIDE_SPAN, MU_STEP = 801, 129, 1.25, 0.05
+
+
 def _frequency_domain_margin(V, G, params, aero, n_omega=8001):
-    """The delay margin from ``mu(omega)`` of ``D(j omega)^-1 M (g + j omega f)`` (any model)."""
+    """The delay margin from ``mu(omega)`` of ``D(j omega)^-1 M (g + j omega f)`` (any model).
+
+    Guided where the model has a state-space approximation (the exact C(k): Jones' two lags):
+    the approximation's crossings, every one from its pencil (:func:`~airfoil_delay.delay.pencil_crossings`),
+    say where the exact ones lie; the sweep samples a coarse grid densely about them, refines
+    every interval where a sorted |mu| moves by more than ``MU_STEP``, and brackets and refines
+    (Brent) the crossings there, on the exact ``mu``. The guided answer is taken only where it
+    finds as many crossings as the guide, each within its dense grid; otherwise (or with no
+    guide) the dense sweep of ``n_omega`` frequencies decides, as it always did.
+    """
     V = _speed(V)
-    if not delay_free_stable(V, G, params, aero):
+    if not delay_free_stable(V, G, params, aero, n_omega=1001):  # refined adaptively: the same answer
         raise ValueError(f"the loop without delay is not stable on the {aero} model at V = {V:g} m/s: "
                          "there is no delay margin")
     c = _frequency_scale(V, G, params)
-    omega = np.geomspace(1e-4 * c, 1e3 * c, int(n_omega))
+    p = _params(params)
+    M = _mass(p)
+    g, f = _gain(G)
 
     def mu(w):  # the eigenvalues at frequencies w (N,), or at one w
-        D, E = _loop_matrices(np.atleast_1d(w), V, G, params, aero)
-        m = np.linalg.eigvals(np.linalg.solve(D, E))
+        ww = np.atleast_1d(np.asarray(w, dtype=float))
+        D = dynamic_matrix(1j * ww, V, p, aero)
+        m = eigvals2(np.linalg.solve(D, M @ (g + 1j * ww[:, None, None] * f)))
         return m if np.ndim(w) else m[0]
 
-    modulus = np.sort(np.abs(mu(omega)), axis=1)[:, ::-1]
-    if modulus[-1].max() >= 0.5 or np.any(np.diff(modulus[-50:, 0]) > 0):
-        raise ValueError("|mu| does not decay at the top of the frequency grid: no certificate above it")
-    crossings = [(float(np.mod(np.angle(-z), 2 * math.pi) / w), float(w))
-                 for w, z in unit_crossings(mu, omega, modulus)]
+    def sweep(omega):
+        modulus = np.sort(np.abs(mu(omega)), axis=1)[:, ::-1]
+        if modulus[-1].max() >= 0.5 or np.any(np.diff(modulus[-50:, 0]) > 0):
+            raise ValueError("|mu| does not decay at the top of the frequency grid: no certificate above it")
+        return modulus, [(float(np.mod(np.angle(-z), 2 * math.pi) / w), float(w))
+                         for w, z in unit_crossings(mu, omega, modulus)]
+
+    guide = _GUIDES.get(aero)
+    if guide is not None:
+        hints = pencil_crossings(*delayed_loop(V, G, p, guide))[:, 0]
+        omega = np.unique(np.concatenate([np.geomspace(1e-4 * c, 1e3 * c, COARSE_POINTS)]
+                                         + [np.geomspace(w / GUIDE_SPAN, w * GUIDE_SPAN, GUIDE_POINTS) for w in hints]))
+        modulus = np.sort(np.abs(mu(omega)), axis=1)[:, ::-1]
+        for _ in range(8):  # refine where a sorted |mu| moves fast (each pass halves those intervals)
+            fast = np.nonzero(np.abs(np.diff(modulus, axis=0)).max(axis=1) > MU_STEP)[0]
+            if fast.size == 0:
+                break
+            mid = np.sqrt(omega[fast] * omega[fast + 1])
+            omega = np.insert(omega, fast + 1, mid)
+            modulus = np.insert(modulus, fast + 1, np.sort(np.abs(mu(mid)), axis=1)[:, ::-1], axis=0)
+        try:
+            _, crossings = sweep(omega)
+        except ValueError:
+            crossings = None
+        if crossings and len(crossings) == hints.size and all(
+                np.any((w >= hints / GUIDE_SPAN) & (w <= hints * GUIDE_SPAN)) for _, w in crossings):
+            tau, w = min(crossings)
+            return DelayMargin(tau, w, f"{aero} sweep")
+    modulus, crossings = sweep(np.geomspace(1e-4 * c, 1e3 * c, int(n_omega)))
     if not crossings:  # "stable for every delay" would need a certificate the grid does not give
         raise ValueError(f"no crossing on the frequency grid ({'|mu| < 1 at every sample' if modulus.max() < 1.0 else '|mu| exceeds 1 without passing it'}): "
                          f"stability for every delay cannot be certified on the {aero} model")
