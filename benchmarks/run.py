@@ -23,6 +23,7 @@ import numpy as np
 import scipy.linalg
 from airfoil_delay import (
     controlled_delay_margin,
+    delay_free_stable,
     design_lqr,
     eigenvalues,
     flutter_speed,
@@ -34,6 +35,7 @@ from airfoil_delay import (
     state_space,
     summarize_delay_margins,
 )
+from airfoil_delay import unsteady
 from airfoil_delay.certificate import certify_crossings
 from airfoil_delay.delay import _cayley_blocks, _normalise, delay_margin_exact, frequency_sweep
 from airfoil_delay.hybrid import critical_delay_hybrid
@@ -241,8 +243,20 @@ def _floor_rows():
                  f"{ratio:5.2f} x dggev of its 32 x 32 pencil; {tp / te:5.2f} x eigvals of its 16 x 16 reduced matrix"))
     rows += _scaling_rows()
     G = design_lqr(30.0).G
-    rows.append(("  exact-C(k) margin, V = 30 m/s (argument principle + sweep; the Jones-pencil path is not built)",
-                 best(lambda: controlled_delay_margin(30.0, G, aero="theodorsen"), repeat=3), ""))
+
+    def unguided():  # the call before issue 24: the argument principle from 20,001 frequencies, the dense sweep
+        saved = dict(unsteady._GUIDES)
+        unsteady._GUIDES.clear()
+        try:
+            delay_free_stable(30.0, G, aero="theodorsen")
+            return controlled_delay_margin(30.0, G, aero="theodorsen")
+        finally:
+            unsteady._GUIDES.update(saved)
+
+    tp, tf, ratio = interleaved(lambda: controlled_delay_margin(30.0, G, aero="theodorsen"), unguided, rounds=5)
+    rows.append(("  exact-C(k) margin, V = 30 m/s, guided by Jones' crossings", tp,
+                 f"{ratio:5.2f} x the unguided call ({tf * 1e3:.0f} ms: argument principle from 20,001 "
+                 "frequencies, dense sweep of 8,001; target <= 0.25 x)"))
     spread = {f: ("uniform", 0.05) for f in ("k_h", "k_alpha", "m", "I_cg", "x_cg", "c_h", "c_alpha")}
     n_mc = 20_000
     A0, A1 = _lqr_stack(n_mc // 10)
