@@ -429,10 +429,9 @@ def _same_roots(a, b, atol):
 
 
 @pytest.mark.parametrize("case", ["airfoil", "undamped", "chain12", "chain12-rank3"])
-def test_the_reduced_pencil_has_the_unimodular_roots_of_the_whole_one(case):
-    """The closed-form reduction (centred on A0 + A1, in its eigenbasis), the dense reduction
-    and the whole 2 n^2 pencil give the same unimodular z; the closed form also where A0 is
-    undamped (A0 (+) A0 singular: the dense reduction centred on A0 is at the mercy of rounding there)."""
+def test_the_reduced_pencil_has_the_unimodular_roots_of_the_whole_one(case, monkeypatch):
+    """The closed-form reduction (centred on A0 + A1, in its eigenbasis), its Schur form and the
+    whole 2 n^2 pencil give the same unimodular z, also where A0 is undamped (A0 (+) A0 singular)."""
     if case == "airfoil":
         A0, A1 = design_lqr(30.0).system
     elif case == "undamped":  # Table 1's airfoil has no structural damping: A0 at V = 0 has +-j omega
@@ -446,19 +445,22 @@ def test_the_reduced_pencil_has_the_unimodular_roots_of_the_whole_one(case):
     closed = _unimodular(delay._reduced_pencil_z(B0[None], B1[None], r)[0])
     assert whole.size
     _same_roots(closed, whole, 1e-9)
-    dense = delay._reduced_pencil_z_dense(B0[None], B1[None], r)[0]
-    if not np.isnan(dense).all():  # undamped: near singular, or not, at rounding level
-        _same_roots(_unimodular(dense), whole, 1e-9)
+    good, Y, Z = delay._cayley_blocks(B0[None], B1[None], r)
+    Ys, Zs = delay._schur_blocks(B0, B1, r)
+    np.testing.assert_allclose(Ys, Y[0], atol=1e-12 * np.abs(Y).max())
+    np.testing.assert_allclose(Zs, Z[0], atol=1e-12 * np.abs(Z).max())
+    monkeypatch.setattr(delay, "_EIGENBASIS_COND", 0.0)  # every eigenbasis "ill-conditioned": Schur
+    _same_roots(_unimodular(delay._reduced_pencil_z(B0[None], B1[None], r)[0]), whole, 1e-9)
 
 
-def test_an_ill_conditioned_eigenbasis_takes_the_dense_reduction(monkeypatch):
+def test_an_ill_conditioned_eigenbasis_takes_the_schur_form(monkeypatch):
     A0, A1 = _placement_stack(12)
     closed = delay_margin_exact(A0, A1)
     monkeypatch.setattr(delay, "_EIGENBASIS_COND", 0.0)  # every eigenbasis "ill-conditioned"
-    dense = delay_margin_exact(A0, A1)
-    np.testing.assert_allclose(dense.tau_c, closed.tau_c, rtol=1e-12)
-    monkeypatch.setattr(delay, "_reduced_pencil_z_dense", lambda B0, B1, r: np.full((len(B0), 2 * 4 * r), np.nan))
-    whole = delay_margin_exact(A0, A1)  # and where neither reduction applies, the whole pencil
+    schur = delay_margin_exact(A0, A1)
+    np.testing.assert_allclose(schur.tau_c, closed.tau_c, rtol=1e-12)
+    monkeypatch.setattr(delay, "_schur_blocks", lambda B0, B1, r: None)
+    whole = delay_margin_exact(A0, A1)  # and where neither form applies, the whole pencil
     np.testing.assert_allclose(whole.tau_c, closed.tau_c, rtol=1e-12)
 
 

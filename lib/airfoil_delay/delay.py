@@ -24,7 +24,8 @@ import functools
 import math
 
 import numpy as np
-from scipy.linalg.lapack import dgebal, dggev
+import scipy.linalg
+from scipy.linalg.lapack import dgebal, dggev, dtrsyl
 from scipy.optimize import brentq
 
 from ._linalg import eigvals2, inverse, kron_sum
@@ -635,14 +636,20 @@ def _reduced_pencil_z(B0, B1, r):
     blocks ``X1[rho, sigma] = diag_j sum_i V~[rho, i] U~[i, sigma] / (lambda_i + lambda_j)`` and
     ``X2[rho, sigma]_ik = U~[i, sigma] V~[rho, k] / (lambda_i + lambda_k)`` (``U~ = S^-1 U``,
     ``V~ = V S``): O(r^2 n^3) work instead of a dense inverse of order n^2. Where S is
-    ill-conditioned (above :data:`_EIGENBASIS_COND`), the dense form (:func:`_reduced_pencil_z_dense`).
+    ill-conditioned (above :data:`_EIGENBASIS_COND`), the same blocks from the real Schur form
+    (:func:`_schur_blocks`).
     """
     N, n, _ = B0.shape
     z = np.full((N, 2 * n * r), complex(np.nan, np.nan))
     good, Y, Z = _cayley_blocks(B0, B1, r)
-    if not good.all():
-        bad = np.flatnonzero(~good)
-        z[bad] = _reduced_pencil_z_dense(B0[bad], B1[bad], r)
+    if not good.all():  # ill-conditioned eigenbases: the Schur form, case by case
+        Ya, Za = np.zeros((N, r * n, r * n)), np.zeros((N, r * n, r * n))
+        Ya[good], Za[good] = Y, Z
+        for k in np.flatnonzero(~good):
+            blocks = _schur_blocks(B0[k], B1[k], r)
+            if blocks is not None:
+                (Ya[k], Za[k]), good[k] = blocks, True
+        Y, Z = Ya[good], Za[good]
     if good.any():
         # det(I + D(z) M) = 0 is the linear pencil [[I + y X1, y X2], [-y X2, (1 + y) I - y X1]], y = z - 1;
         # the Cayley map z = (1 + w) / (1 - w) (unit circle to imaginary axis) makes it I + w K,
@@ -678,46 +685,26 @@ def _cayley_blocks(B0, B1, r):
     return good, 2.0 * X1 - np.eye(r * n), 2.0 * X2
 
 
-def _linear_pencil_z(A, Bm):
-    """Eigenvalues z of ``A + z Bm = 0`` for stacks: ``eig(-Bm^-1 A)`` where Bm is well conditioned,
-    else ``1 / eig(-A^-1 Bm)``; nan rows where neither is."""
-    Binv, cond_b = _inverse_and_condition(Bm)
-    by_b = cond_b < 1e10
-    out = np.full(A.shape[:2], complex(np.nan, np.nan))
-    if by_b.any():
-        out[by_b] = np.linalg.eigvals(-Binv[by_b] @ A[by_b])
-    if not by_b.all():
-        Ainv, cond_a = _inverse_and_condition(A[~by_b])
-        by_a = np.flatnonzero(~by_b)[cond_a < 1e10]
-        if by_a.size:
-            with np.errstate(divide="ignore", invalid="ignore"):
-                out[by_a] = 1.0 / np.linalg.eigvals(-Ainv[cond_a < 1e10] @ Bm[by_a])
-    return out
-
-
-def _reduced_pencil_z_dense(B0, B1, r):
-    """:func:`_reduced_pencil_z` the dense way, centred on ``B0 (+) B0`` (inverted as an n^2 x n^2
-    matrix): for the cases whose closed loop has an ill-conditioned eigenbasis; nan rows where
-    ``B0 (+) B0`` or the pencil's leading block is near singular."""
-    N, n, _ = B0.shape
+def _schur_blocks(B0, B1, r):
+    """``(Y, Z)`` of :func:`_cayley_blocks` for one case (n, n) whose closed-loop eigenbasis is
+    ill-conditioned: from the real Schur form ``Ac = Q T Q^T`` (orthogonal, so no conditioning is
+    lost) and n r Sylvester solves ``T X + X T^T = Q^T u_sigma e_c^T Q`` by LAPACK's dtrsyl, O(r n^4);
+    None where dtrsyl has to scale (``Ac (+) Ac`` numerically singular)."""
+    n = B0.shape[0]
     U, s, Vh = np.linalg.svd(B1)
-    U, V = U[..., :r] * s[:, None, :r], Vh[:, :r, :]
-    eye = np.eye(n)
-    Ut = np.concatenate([np.einsum("kir,ab->kiarb", U, eye).reshape(N, n * n, r * n),
-                         np.einsum("ij,kar->kiajr", eye, U).reshape(N, n * n, n * r)], axis=2)
-    W = np.concatenate([np.einsum("krj,ab->krajb", V, eye).reshape(N, r * n, n * n),
-                        np.einsum("ij,kra->kirja", eye, V).reshape(N, n * r, n * n)], axis=1)
-    z = np.full((N, 2 * n * r), complex(np.nan, np.nan))
-    K0inv, cond = _inverse_and_condition(kron_sum(B0))
-    good = cond < 1e10
-    if not good.any():
-        return z
-    M = W[good] @ (K0inv[good] @ Ut[good])
-    m = n * r
-    M11, M12, M21, M22 = M[:, :m, :m], M[:, :m, m:], M[:, m:, :m], M[:, m:, m:]
-    Id, Zm = np.broadcast_to(np.eye(m), M11.shape), np.zeros_like(M11)
-    z[good] = _linear_pencil_z(np.block([[Id, Zm], [M21, M22]]), np.block([[M11, M12], [Zm, Id]]))
-    return z
+    U, V = U[:, :r] * s[:r], Vh[:r]
+    T, Q = scipy.linalg.schur(B0 + B1, output="real")
+    Ut = Q.T @ U
+    Ys = np.empty((r, n, n, n))  # Ys[sigma, c] solves Ac Y + Y Ac^T = u_sigma e_c^T
+    for sigma in range(r):
+        for c in range(n):
+            X, scale, info = dtrsyl(T, T, np.outer(Ut[:, sigma], Q[c]), trana="N", tranb="T")
+            if info < 0 or scale != 1.0:
+                return None
+            Ys[sigma, c] = Q @ X @ Q.T
+    X1 = np.einsum("ra,scab->rbsc", V, Ys).reshape(r * n, r * n)  # (V Y_sc)[rho, b] at [(rho, b), (s, c)]
+    X2 = np.einsum("scab,rb->rasc", Ys, V).reshape(r * n, r * n)  # (Y_sc V^T)[a, rho] at [(rho, a), (s, c)]
+    return 2.0 * X1 - np.eye(r * n), 2.0 * X2
 
 
 def _margins_batch(A0, A1, rtol):

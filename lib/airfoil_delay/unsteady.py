@@ -12,7 +12,7 @@ what they do on the unsteady plant, for every model of :data:`airfoil_delay.mode
   (2 x 2), so crossings are where ``|mu| = 1``, found on the sorted moduli (independent of
   the solver's order) and refined by Brent's method, as :func:`airfoil_delay.delay.frequency_sweep`.
   The sweep is guided by the crossings of Jones' model (its pencil gives every one): a coarse
-  grid, dense about them, refined where |mu| moves fast; the dense sweep decides wherever the
+  grid, dense about them, refined where ``|mu|`` moves fast; the dense sweep decides wherever the
   two models' crossings do not pair up (a resolution rule, not a bound on what a grid can
   miss: the dense sweep's own grid has none either). The loop without delay must be stable;
   on the exact model this is checked by the argument principle (the phase of
