@@ -16,7 +16,10 @@ n, chunking or number of workers, and its margin does not depend on the other ca
 batch. With ``client=`` (a ``dask.distributed.Client``: a ``LocalCluster`` of processes, or
 the scheduler at any address, e.g. ``Client(os.environ["DASK_SCHEDULER_ADDRESS"])``) the
 chunks run on the cluster; the scheduler runs again the chunks of a worker that dies, and
-the chunks are gathered in order, so no sample is lost or counted twice.
+the chunks are gathered in order, so no sample is lost or counted twice. The workers return
+the margins only (the client draws the samples again from the seed), at most :data:`WINDOW`
+tasks a worker in flight. :func:`summarize_delay_margins` reduces each task where it runs
+(counts, moments, a quantile sketch), so that the client's memory does not grow with n.
 """
 import dataclasses
 import math
@@ -278,7 +281,9 @@ def sample_delay_margins(V, controller, spread, n, seed=0, client=None, params=N
         ``{field: (distribution, value)}`` over :data:`DISTRIBUTIONS`, relative to the
         nominal value, e.g. ``{"k_h": ("uniform", 0.05), "m": ("normal", 0.02)}``.
     n : int
-        Samples, in [1, 1e9].
+        Samples, in [1, 1e9], and no more than :data:`MAX_GATHER_BYTES` gathered on the client
+        (8 bytes for each sampled field and twice for each speed: about 10^7 cases); beyond,
+        :func:`summarize_delay_margins`.
     seed : int, optional
     client : dask.distributed.Client, optional
         Run the chunks on its cluster (identical numbers, see the module docstring).
