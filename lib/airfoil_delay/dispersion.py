@@ -266,6 +266,23 @@ class DelayMarginSamples:
                 f"unstable={int(np.sum(self.unstable))})")
 
 
+def _study(params, V, n, seed, chunk, progress, client, n_max):
+    """The validated arguments of a study: ``(nominal, v, V_list, n, seed, chunk, shown)``
+    (``shown``: the fewest chunks that show a progress line)."""
+    nominal = _params(params)
+    v = speeds(V)
+    if v.ndim > 1 or v.size == 0 or np.any(v <= 0):
+        raise ValueError("V must be a speed or a non-empty 1-D array of speeds, each > 0 m/s")
+    n = integer("n", n, low=1, high=n_max)
+    seed = integer("seed", seed, low=0)
+    chunk = integer("chunk", chunk, low=1, high=10**8)
+    if not isinstance(progress, (bool, np.bool_)):
+        raise ValueError(f"progress must be True or False, got {progress!r}")
+    if client is not None and not all(callable(getattr(client, a, None)) for a in ("submit", "scheduler_info")):
+        raise ValueError(f"client must be a dask.distributed.Client (or None: in process), got {client!r}")
+    return nominal, v, np.atleast_1d(v), n, seed, chunk, 2 if progress else math.inf
+
+
 def sample_delay_margins(V, controller, spread, n, seed=0, client=None, params=None, chunk=65536,
                          progress=True):
     """tau_c of a controller designed on the nominal airfoil, over n sampled airfoils.
@@ -311,19 +328,7 @@ def sample_delay_margins(V, controller, spread, n, seed=0, client=None, params=N
     >>> s.tau_c.shape, bool(abs(float(s.tau_c.mean()) - 0.02797) < 1e-3)
     ((200,), True)
     """
-    nominal = _params(params)
-    v = speeds(V)
-    if v.ndim > 1 or v.size == 0 or np.any(v <= 0):
-        raise ValueError("V must be a speed or a non-empty 1-D array of speeds, each > 0 m/s")
-    V_list = np.atleast_1d(v)
-    n = integer("n", n, low=1, high=10**9)
-    seed = integer("seed", seed, low=0)
-    chunk = integer("chunk", chunk, low=1, high=10**8)
-    if not isinstance(progress, (bool, np.bool_)):
-        raise ValueError(f"progress must be True or False, got {progress!r}")
-    shown = 2 if progress else math.inf   # the fewest chunks that show a progress line
-    if client is not None and not all(callable(getattr(client, a, None)) for a in ("map", "scheduler_info")):
-        raise ValueError(f"client must be a dask.distributed.Client (or None: in process), got {client!r}")
+    nominal, v, V_list, n, seed, chunk, shown = _study(params, V, n, seed, chunk, progress, client, 10**9)
     spec = _spec(spread, n, nominal)
     size = 8 * n * (len(spec) + 2 * V_list.size)
     if size > MAX_GATHER_BYTES:
@@ -531,28 +536,17 @@ def summarize_delay_margins(V, controller, spread, n, seed=0, client=None, param
     >>> s.flutter.shape, bool(abs(float(s.mean) - 0.02797) < 1e-3), s.quantiles([0.0, 1.0]).shape
     ((1,), True, (2,))
     """
-    nominal = _params(params)
-    v = speeds(V)
-    if v.ndim > 1 or v.size == 0 or np.any(v <= 0):
-        raise ValueError("V must be a speed or a non-empty 1-D array of speeds, each > 0 m/s")
-    V_list = np.atleast_1d(v)
-    n = integer("n", n, low=1, high=10**12)
-    seed = integer("seed", seed, low=0)
-    chunk = integer("chunk", chunk, low=1, high=10**8)
+    nominal, v, V_list, n, seed, chunk, shown = _study(params, V, n, seed, chunk, progress, client, 10**12)
     tau = finite_array("tau", tau).reshape(-1)
     if np.any(tau < 0):
         raise ValueError(f"tau (delays at which to count flutter, s) must be >= 0, got {tau.min():g}")
-    if not isinstance(progress, (bool, np.bool_)):
-        raise ValueError(f"progress must be True or False, got {progress!r}")
-    if client is not None and not all(callable(getattr(client, a, None)) for a in ("submit", "scheduler_info")):
-        raise ValueError(f"client must be a dask.distributed.Client (or None: in process), got {client!r}")
     spec = _spec(spread, n, nominal)
     if any(kind == "samples" for kind, _ in spec.values()):
         raise ValueError("a 'samples' spread holds its n values on the client already: use sample_delay_margins")
     gains = _gains(V_list, controller, nominal)
     parts = _run(client, _chunk_summary, _tasks(n, chunk),
                  dict(n=n, seed=seed, spec=spec, nominal=nominal, V=V_list, gains=gains, tau=tau),
-                 f"tau_c of {n} airfoils, reduced", 2 if progress else math.inf, keep=_merge)
+                 f"tau_c of {n} airfoils, reduced", shown, keep=_merge)
     if parts["m"] != n:  # pragma: no cover - a lost or doubled chunk would show here
         raise RuntimeError(f"{parts['m']} margins for {n} samples")
     with np.errstate(invalid="ignore", divide="ignore"):
