@@ -125,7 +125,7 @@ SYSTEMS = _systems()
 @pytest.mark.parametrize("name, A0, A1", SYSTEMS, ids=[s[0] for s in SYSTEMS])
 def test_without_the_pencil_the_certificate_finds_the_same_margin(name, A0, A1, monkeypatch):
     ref = delay_margin_exact(A0, A1)
-    blind = lambda B0, B1, r: np.full((B0.shape[0], 2 * B0.shape[1] * r), np.inf + 0j)  # noqa: E731
+    blind = lambda B0, B1, r, eig=None: np.full((B0.shape[0], 2 * B0.shape[1] * r), np.inf + 0j)  # noqa: E731
     monkeypatch.setattr(delay, "_reduced_pencil_z", blind)  # no candidate at all: tau* starts at inf
     alone = delay_margin_exact(A0, A1)
     if math.isinf(ref.tau_c):
@@ -235,3 +235,22 @@ def test_newton_by_the_trace_takes_the_steps_of_the_determinants(monkeypatch):
     by_trace = certificate.newton(B0[None], B1[None], *start)
     for a, b, exact in zip(by_det, by_trace, (m.omega_c / c, m.tau_c * c)):
         assert a[0] == pytest.approx(exact, rel=1e-12) and b[0] == pytest.approx(exact, rel=1e-12)
+
+
+def test_a_first_sample_given_by_the_caller_certifies_the_same(monkeypatch):
+    """delay_margin_exact hands the certificate the closed loop's eigendecomposition (its first
+    sample, at phase 0): the same sweep (the same samples) and margins, one eigendecomposition
+    less a case; eigenvalues given wrong only widen the discs."""
+    A0 = np.array([state_space(V)[0] for V in np.linspace(25.0, 60.0, 8)])
+    A1 = np.array([-state_space(V)[1] @ design_lqr(V).G for V in np.linspace(25.0, 60.0, 8)])
+    c, B0, B1 = delay._normalise(A0, A1)
+    m = delay_margin_exact(A0, A1)
+    tau, omega = m.tau_c * c, m.omega_c / c
+    own = certificate.certify_crossings(B0, B1, tau, omega, 1e-9)
+    given = certificate.certify_crossings(B0, B1, tau, omega, 1e-9, start=delay._closed_loop_eig(B0, B1)[:3])
+    assert own.certified.all() and given.certified.all()
+    np.testing.assert_array_equal(given.tau_c, own.tau_c)
+    np.testing.assert_array_equal(given.samples, own.samples)
+    wrong = delay._closed_loop_eig(B0, B1)[:3]
+    bad = certificate.certify_crossings(B0, B1, tau, omega, 1e-9, start=(wrong[0] + 0.5, wrong[1], wrong[2]))
+    np.testing.assert_array_equal(bad.tau_c, own.tau_c)  # wrong eigenvalues only widen the discs: still sound

@@ -163,9 +163,11 @@ class _Samples:
         return e, a
 
 
-def _decompose(B0, B1, phi, extended=False):
-    """:class:`_Samples` of ``B0[m] + exp(-j phi[m]) B1[m]`` (M, n, n), in chunks."""
-    parts = [_decompose_chunk(B0[k:k + _CHUNK], B1[k:k + _CHUNK], phi[k:k + _CHUNK], extended)
+def _decompose(B0, B1, phi, extended=False, given=None):
+    """:class:`_Samples` of ``B0[m] + exp(-j phi[m]) B1[m]`` (M, n, n), in chunks (``given``: the
+    eigenvalues, eigenvectors and their inverse already computed, (M, n), (M, n, n), (M, n, n))."""
+    parts = [_decompose_chunk(B0[k:k + _CHUNK], B1[k:k + _CHUNK], phi[k:k + _CHUNK], extended,
+                              None if given is None else tuple(g[k:k + _CHUNK] for g in given))
              for k in range(0, phi.size, _CHUNK)]
     if len(parts) == 1:
         return parts[0]
@@ -173,15 +175,19 @@ def _decompose(B0, B1, phi, extended=False):
                       for f in dataclasses.fields(_Samples)))
 
 
-def _decompose_chunk(B0, B1, phi, extended):
-    """The eigendecomposition in double precision; the residuals and products that bound the
-    discs in double or, where the coordinates are ill-conditioned (rounding of |X^-1| |B| |X|
-    dominates), in extended precision (numpy's long double: 64-bit mantissa on x86; where it is
-    double itself, the bounds are only stricter)."""
+def _decompose_chunk(B0, B1, phi, extended, given=None):
+    """The eigendecomposition in double precision (or ``given``: any eigenvalue and eigenvector
+    approximations and the inverse of the latter, the bounds being computed from them); the
+    residuals and products that bound the discs in double or, where the coordinates are
+    ill-conditioned (rounding of |X^-1| |B| |X| dominates), in extended precision (numpy's long
+    double: 64-bit mantissa on x86; where it is double itself, the bounds are only stricter)."""
     M, n, _ = B0.shape
     # floating-point warnings are the callers' to ignore: a non-finite bound makes a sample unusable
-    lam, X = np.linalg.eig(B0 + np.exp(-1j * phi)[:, None, None] * B1)
-    Xi = inverse(X)
+    if given is None:
+        lam, X = np.linalg.eig(B0 + np.exp(-1j * phi)[:, None, None] * B1)
+        Xi = inverse(X)
+    else:
+        lam, X, Xi = (np.asarray(g, dtype=complex) for g in given)
     aX, aXi = np.abs(X), np.abs(Xi)
     kappa = aX.sum(axis=-1).max(axis=-1) * aXi.sum(axis=-1).max(axis=-1)
     # |X^-1| [(|B0| + |B1|) |X|, |B1| |X|, |X|]: rounding of the products below, in one product
@@ -379,17 +385,20 @@ class CrossingCertificate:
     rtol: float
 
 
-def certify_crossings(B0, B1, tau, omega, rtol):
+def certify_crossings(B0, B1, tau, omega, rtol, start=None):
     """The phase sweep of the module docstring on normalised stacks ``B0, B1`` (N, n, n).
 
-    ``tau``, ``omega`` (N,): the smallest verified crossing known (inf, nan: none). Returns a
-    :class:`CrossingCertificate` whose ``tau_c`` may be smaller (a crossing the sweep found).
+    ``tau``, ``omega`` (N,): the smallest verified crossing known (inf, nan: none). ``start``:
+    optionally the eigenvalues, eigenvectors and their inverse of ``B0 + B1`` (the sweep's first
+    sample, at phase 0), where the caller has them; the bounds are computed from them as from
+    the sweep's own. Returns a :class:`CrossingCertificate` whose ``tau_c`` may be smaller (a
+    crossing the sweep found).
     """
     with np.errstate(all="ignore"):  # a non-finite bound makes its sample unusable, said per case
-        return _certify(B0, B1, tau, omega, rtol)
+        return _certify(B0, B1, tau, omega, rtol, start)
 
 
-def _certify(B0, B1, tau, omega, rtol):
+def _certify(B0, B1, tau, omega, rtol, start=None):
     N, n, _ = B0.shape
     cand_tau, cand_omega = np.array(tau, dtype=float), np.array(omega, dtype=float)
     tau, omega = np.full(N, math.inf), np.full(N, math.nan)  # what is shown so far
@@ -448,10 +457,14 @@ def _certify(B0, B1, tau, omega, rtol):
     f_next_try = np.full(f_case.size, _STALL)  # the step below which the next attempt is made
     # the first round: the known roots' windows and the frontiers' first samples, decomposed at once
     known = np.nonzero(np.isfinite(cand_tau))[0]
-    first = _decompose(np.concatenate([B0[known], B0[f_case]]), np.concatenate([B1[known], B1[f_case]]),
-                       np.concatenate([np.mod(cand_omega[known] * cand_tau[known], _TWO_PI), f_phi]))
-    admit(known, cand_omega[known], cand_tau[known], _select(first, slice(0, known.size)))
-    first = _select(first, slice(known.size, None))
+    if start is not None and K == 1:  # the frontiers start at phase 0: B0 + B1, decomposed by the caller
+        admit(known, cand_omega[known], cand_tau[known])
+        first = _decompose(B0, B1, f_phi, given=start)
+    else:
+        first = _decompose(np.concatenate([B0[known], B0[f_case]]), np.concatenate([B1[known], B1[f_case]]),
+                           np.concatenate([np.mod(cand_omega[known] * cand_tau[known], _TWO_PI), f_phi]))
+        admit(known, cand_omega[known], cand_tau[known], _select(first, slice(0, known.size)))
+        first = _select(first, slice(known.size, None))
     while True:
         if first is None:
             f_phi = _skip_windows(f_case, f_phi, store[0])

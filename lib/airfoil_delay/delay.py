@@ -621,7 +621,7 @@ def _inverse_and_condition(M):
 _EIGENBASIS_COND = 1e8
 
 
-def _reduced_pencil_z(B0, B1, r):
+def _reduced_pencil_z(B0, B1, r, eig=None):
     """Eigenvalues z of the Chen-Gu-Nett pencil of every case from its reduction to size
     2 n r (A1 = U V of rank r), shape (N, 2 n r); a row of nan where the reduction does not
     apply: those cases go the full way.
@@ -641,7 +641,7 @@ def _reduced_pencil_z(B0, B1, r):
     """
     N, n, _ = B0.shape
     z = np.full((N, 2 * n * r), complex(np.nan, np.nan))
-    good, Y, Z = _cayley_blocks(B0, B1, r)
+    good, Y, Z = _cayley_blocks(B0, B1, r, eig)
     if not good.all():  # ill-conditioned eigenbases: the Schur form, case by case
         Ya, Za = np.zeros((N, r * n, r * n)), np.zeros((N, r * n, r * n))
         Ya[good], Za[good] = Y, Z
@@ -662,14 +662,22 @@ def _reduced_pencil_z(B0, B1, r):
     return z
 
 
-def _cayley_blocks(B0, B1, r):
+def _closed_loop_eig(B0, B1):
+    """``(lam, S, S^-1, cond(S))`` of ``B0 + B1`` for stacks (complex; cond inf where singular)."""
+    lam, S = np.linalg.eig(B0 + B1)
+    S = S.astype(complex)
+    P, cond = _inverse_and_condition(S)
+    return lam.astype(complex), S, P, cond
+
+
+def _cayley_blocks(B0, B1, r, eig=None):
     """``(good, Y, Z)``: the cases whose closed-loop eigenbasis is usable (N,) and their blocks
-    ``Y = 2 X1 - I``, ``Z = 2 X2`` (good cases, r n x r n) of :func:`_reduced_pencil_z`."""
+    ``Y = 2 X1 - I``, ``Z = 2 X2`` (good cases, r n x r n) of :func:`_reduced_pencil_z` (``eig``:
+    :func:`_closed_loop_eig` of the cases, where the caller has it)."""
     N, n, _ = B0.shape
     U, s, Vh = np.linalg.svd(B1)
     U, V = U[..., :r] * s[:, None, :r], Vh[:, :r, :]
-    lam, S = np.linalg.eig(B0 + B1)
-    P, cond = _inverse_and_condition(S)
+    lam, S, P, cond = _closed_loop_eig(B0, B1) if eig is None else eig
     good = cond < _EIGENBASIS_COND
     lam, S, P, U, V = lam[good], S[good], P[good], U[good], V[good]
     M = S.shape[0]
@@ -717,11 +725,12 @@ def _margins_batch(A0, A1, rtol):
         return tau_c, omega_c
     scale, B0, B1 = _normalise(A0[idx], A1[idx])  # the callers checked A0 + A1 Hurwitz
     tau, omega = np.full(idx.size, math.inf), np.full(idx.size, math.nan)
+    ac = _closed_loop_eig(B0, B1)  # for the reduction and for the certificate's first sample
     s = np.linalg.svd(B1, compute_uv=False)
     rank = np.sum(s > s[:, :1] * n * np.finfo(float).eps, axis=1)
     for r in np.unique(rank):
         sel = np.nonzero(rank == r)[0]
-        z = _reduced_pencil_z(B0[sel], B1[sel], int(r))
+        z = _reduced_pencil_z(B0[sel], B1[sel], int(r), tuple(e[sel] for e in ac))
         whole = np.isnan(z).all(axis=1)
         if whole.any():  # the reduction does not apply: the whole pencil, case by case
             z = np.concatenate([z, np.full((sel.size, max(0, 2 * n * n - z.shape[1])), np.nan + 0j)], axis=1)
@@ -730,7 +739,7 @@ def _margins_batch(A0, A1, rtol):
                 z[j] = np.nan
                 z[j, :zj.size] = zj
         tau[sel], omega[sel] = _crossings(B0[sel], B1[sel], z)
-    cert = certify_crossings(B0, B1, tau, omega, rtol)
+    cert = certify_crossings(B0, B1, tau, omega, rtol, start=ac[:3])  # its first sample is at B0 + B1
     if not cert.certified.all():
         j = int(np.argmin(cert.certified))
         raise _Uncertified(int(idx[j]), "the delay margin cannot be certified: " + cert.reason[j])
