@@ -199,7 +199,7 @@ def _scaling_rows():
 
 
 def _import_rows():
-    """Seconds a fresh interpreter takes for each import (best of 3; the interpreter alone subtracted)."""
+    """Seconds a fresh interpreter takes for each import (best of 3), and beyond the interpreter alone."""
     def cost(code):
         out = []
         for _ in range(3):
@@ -216,8 +216,9 @@ def _import_rows():
                        ("  and the first LQR design (python-control)",
                         "import airfoil_delay; airfoil_delay.design_lqr(30.0)"),
                        ("import airfoil_delay.paper (matplotlib)", "import airfoil_delay.paper")):
-        t = cost(code) - bare
-        rows.append((what, t, "target <= 0.5 s" if what == "import airfoil_delay" else ""))
+        t = cost(code)
+        note = f"{max(t - bare, 0.0) * 1e3:.0f} ms beyond a bare interpreter's {bare * 1e3:.0f} ms"
+        rows.append((what, t, note + ("; target <= 0.5 s" if what == "import airfoil_delay" else "")))
     return rows
 
 
