@@ -87,11 +87,16 @@ def voila(tmp_path):
 
 
 def _status(driver, timeout, contains):
-    """The explorer's status line, once it contains ``contains`` (or the timeout passes)."""
+    """The explorer's status line, once it contains ``contains`` (or the timeout passes); the widget
+    redraws its status as it computes, so an element found may be gone when read: read it again."""
+    stale = pytest.importorskip("selenium.common.exceptions").StaleElementReferenceException
     end, text = time.monotonic() + timeout, ""
     while time.monotonic() < end:
-        found = driver.find_elements("css selector", ".explorer-status")
-        text = found[0].text if found else ""
+        try:
+            found = driver.find_elements("css selector", ".explorer-status")
+            text = found[0].text if found else ""
+        except stale:  # the status re-rendered between finding and reading it
+            continue
         if contains in text:
             return text
         time.sleep(0.25)
