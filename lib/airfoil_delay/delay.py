@@ -118,10 +118,11 @@ def _omega_range(omega_min, omega_max, A0, A1):
 
 
 def _low_rank(A1, rank=None):
-    """``A1 = U V`` with U (n, r), V (r, n), r = rank(A1) (numpy's tolerance by default)."""
+    """``A1 = U V`` with U (..., n, r), V (..., r, n), r = rank(A1) (numpy's tolerance by default;
+    give ``rank`` for stacks)."""
     U, s, Vh = np.linalg.svd(A1)
     r = int(np.sum(s > s.max(initial=0.0) * max(A1.shape) * np.finfo(float).eps)) if rank is None else rank
-    return U[:, :r] * s[:r], Vh[:r]
+    return U[..., :r] * s[..., None, :r], Vh[..., :r, :]
 
 
 def _mu(A0, A1, omega, rank=None):
@@ -480,10 +481,7 @@ def pencil_crossings(A0, A1):
     if not np.any(A1):
         return np.empty((0, 2))
     c, B0, B1 = _normalise(A0, A1)
-    r = int(np.linalg.matrix_rank(B1))
-    z = _reduced_pencil_z(B0[None], B1[None], r)
-    if np.isnan(z).all():
-        z = _full_pencil_z(B0, B1)[None]
+    z = _pencil_z(B0[None], B1[None], int(np.linalg.matrix_rank(B1)))
     _, w, t = _crossings(B0[None], B1[None], z, every=True)
     out = np.unique(np.round(np.stack([w * c, t / c], axis=-1), 12), axis=0)  # a root once
     return out[np.argsort(out[:, 1])]
@@ -675,8 +673,7 @@ def _cayley_blocks(B0, B1, r, eig=None):
     ``Y = 2 X1 - I``, ``Z = 2 X2`` (good cases, r n x r n) of :func:`_reduced_pencil_z` (``eig``:
     :func:`_closed_loop_eig` of the cases, where the caller has it)."""
     N, n, _ = B0.shape
-    U, s, Vh = np.linalg.svd(B1)
-    U, V = U[..., :r] * s[:, None, :r], Vh[:, :r, :]
+    U, V = _low_rank(B1, r)
     lam, S, P, cond = _closed_loop_eig(B0, B1) if eig is None else eig
     good = cond < _EIGENBASIS_COND
     lam, S, P, U, V = lam[good], S[good], P[good], U[good], V[good]
@@ -699,8 +696,7 @@ def _schur_blocks(B0, B1, r):
     lost) and n r Sylvester solves ``T X + X T^T = Q^T u_sigma e_c^T Q`` by LAPACK's dtrsyl, O(r n^4);
     None where dtrsyl has to scale (``Ac (+) Ac`` numerically singular)."""
     n = B0.shape[0]
-    U, s, Vh = np.linalg.svd(B1)
-    U, V = U[:, :r] * s[:r], Vh[:r]
+    U, V = _low_rank(B1, r)
     T, Q = scipy.linalg.schur(B0 + B1, output="real")
     Ut = Q.T @ U
     Ys = np.empty((r, n, n, n))  # Ys[sigma, c] solves Ac Y + Y Ac^T = u_sigma e_c^T
@@ -713,6 +709,21 @@ def _schur_blocks(B0, B1, r):
     X1 = np.einsum("ra,scab->rbsc", V, Ys).reshape(r * n, r * n)  # (V Y_sc)[rho, b] at [(rho, b), (s, c)]
     X2 = np.einsum("scab,rb->rasc", Ys, V).reshape(r * n, r * n)  # (Y_sc V^T)[a, rho] at [(rho, a), (s, c)]
     return 2.0 * X1 - np.eye(r * n), 2.0 * X2
+
+
+def _pencil_z(B0, B1, r, eig=None):
+    """The pencil's eigenvalues z of normalised cases (N, n, n) of rank r: reduced, or the whole
+    2 n^2 pencil for the cases where the reduction does not apply (rows padded with nan)."""
+    N, n, _ = B0.shape
+    z = _reduced_pencil_z(B0, B1, r, eig)
+    whole = np.isnan(z).all(axis=1)
+    if whole.any():  # the reduction does not apply: the whole pencil, case by case
+        z = np.concatenate([z, np.full((N, max(0, 2 * n * n - z.shape[1])), np.nan + 0j)], axis=1)
+        for j in np.nonzero(whole)[0]:
+            zj = _full_pencil_z(B0[j], B1[j])
+            z[j] = np.nan
+            z[j, :zj.size] = zj
+    return z
 
 
 def _margins_batch(A0, A1, rtol):
@@ -730,14 +741,7 @@ def _margins_batch(A0, A1, rtol):
     rank = np.sum(s > s[:, :1] * n * np.finfo(float).eps, axis=1)
     for r in np.unique(rank):
         sel = np.nonzero(rank == r)[0]
-        z = _reduced_pencil_z(B0[sel], B1[sel], int(r), tuple(e[sel] for e in ac))
-        whole = np.isnan(z).all(axis=1)
-        if whole.any():  # the reduction does not apply: the whole pencil, case by case
-            z = np.concatenate([z, np.full((sel.size, max(0, 2 * n * n - z.shape[1])), np.nan + 0j)], axis=1)
-            for j in np.nonzero(whole)[0]:
-                zj = _full_pencil_z(B0[sel[j]], B1[sel[j]])
-                z[j] = np.nan
-                z[j, :zj.size] = zj
+        z = _pencil_z(B0[sel], B1[sel], int(r), tuple(e[sel] for e in ac))
         tau[sel], omega[sel] = _crossings(B0[sel], B1[sel], z)
     cert = certify_crossings(B0, B1, tau, omega, rtol, start=ac[:3])  # its first sample is at B0 + B1
     if not cert.certified.all():

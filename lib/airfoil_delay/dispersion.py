@@ -22,6 +22,7 @@ tasks a worker in flight. :func:`summarize_delay_margins` reduces each task wher
 (counts, moments, a quantile sketch), so that the client's memory does not grow with n.
 """
 import dataclasses
+import functools
 import math
 
 import numpy as np
@@ -337,8 +338,8 @@ def sample_delay_margins(V, controller, spread, n, seed=0, client=None, params=N
                          "reduces them on the workers instead")
     gains = _gains(V_list, controller, nominal)
     tasks = _tasks(n, chunk)
-    parts = _run(client, _chunk, tasks, dict(n=n, seed=seed, spec=spec, nominal=nominal, V=V_list, gains=gains),
-                 f"tau_c of {n} airfoils", shown, keep=list.append)
+    parts = list(_results(client, _chunk, tasks, dict(n=n, seed=seed, spec=spec, nominal=nominal, V=V_list,
+                                                       gains=gains), f"tau_c of {n} airfoils", shown))
     samples = _draw(range(-(-n // BLOCK)), n, seed, spec, nominal)
     tau = np.concatenate([p[0] for p in parts], axis=1)
     omega = np.concatenate([p[1] for p in parts], axis=1)
@@ -356,36 +357,25 @@ def _tasks(n, chunk):
     return [list(range(j, min(j + per, n_blocks))) for j in range(0, n_blocks, per)]
 
 
-def _run(client, func, tasks, kwargs, what, shown, keep):
-    """``func(task, **kwargs)`` of every task, handed to ``keep(acc, result)`` in task order (``acc``
-    a list, or the first result when ``keep`` merges), in process or on the cluster with at most
-    ``WINDOW`` tasks a worker in flight, so that neither the client nor the workers hold more than
-    a window of results whatever the number of tasks."""
-    acc = []
-    merge = keep is not list.append
-
-    def take(result):
-        nonlocal acc
-        if merge:
-            acc = result if isinstance(acc, list) else keep(acc, result)
-        else:
-            acc.append(result)
-
+def _results(client, func, tasks, kwargs, what, shown):
+    """``func(task, **kwargs)`` of every task, yielded in task order, in process or on the cluster
+    with at most ``WINDOW`` tasks a worker in flight: a caller that folds them as they come (the
+    reduced study) holds one result at a time, and the workers no more than a window."""
     if client is None:
         for t in _progress.progress(tasks, what, min_items=shown):
-            take(func(t, **kwargs))
-        return acc
+            yield func(t, **kwargs)
+        return
     workers = max(1, len(client.scheduler_info().get("workers", {})))
     width = WINDOW * workers
     pending = [client.submit(func, t, **kwargs, pure=False) for t in tasks[:width]]
     following = iter(tasks[width:])
     for done in _progress.progress(range(len(tasks)), what, min_items=shown):
-        take(_result(client, pending[0], pending, done, len(tasks)))
+        result = _result(client, pending[0], pending, done, len(tasks))
         pending.pop(0)  # the result is released on the cluster as the future goes
         nxt = next(following, None)
         if nxt is not None:
             pending.append(client.submit(func, nxt, **kwargs, pure=False))
-    return acc
+        yield result
 
 
 #: The range of tau_c (s) over which :class:`DelayMarginSummary` holds quantiles to its relative
@@ -544,9 +534,10 @@ def summarize_delay_margins(V, controller, spread, n, seed=0, client=None, param
     if any(kind == "samples" for kind, _ in spec.values()):
         raise ValueError("a 'samples' spread holds its n values on the client already: use sample_delay_margins")
     gains = _gains(V_list, controller, nominal)
-    parts = _run(client, _chunk_summary, _tasks(n, chunk),
-                 dict(n=n, seed=seed, spec=spec, nominal=nominal, V=V_list, gains=gains, tau=tau),
-                 f"tau_c of {n} airfoils, reduced", shown, keep=_merge)
+    parts = functools.reduce(_merge, _results(
+        client, _chunk_summary, _tasks(n, chunk),
+        dict(n=n, seed=seed, spec=spec, nominal=nominal, V=V_list, gains=gains, tau=tau),
+        f"tau_c of {n} airfoils, reduced", shown))
     if parts["m"] != n:  # pragma: no cover - a lost or doubled chunk would show here
         raise RuntimeError(f"{parts['m']} margins for {n} samples")
     with np.errstate(invalid="ignore", divide="ignore"):
