@@ -1,10 +1,17 @@
-"""Design for the delay (issue 27, first part): the spectral abscissa, its gradient, a delay-robust gain."""
+"""Design for the delay (issue 27): the spectral abscissa, its gradient, a delay-robust gain, predictor feedback."""
 import numpy as np
 import pytest
-from airfoil_delay import delay_margin_exact, design_lqr, state_space
-from airfoil_delay.robust import _predictor_matrices, design_delay_robust, predictor_interval, spectral_abscissa
+from airfoil_delay import LQR_CASES, delay_margin_exact, design_lqr, lqr_gain, state_space
+from airfoil_delay.lqr import quadratic_cost
+from airfoil_delay.robust import (
+    _predictor_matrices,
+    design_delay_robust,
+    predictor_interval,
+    simulate_predictor,
+    spectral_abscissa,
+)
 from airfoil_delay.unsteady import unstable_zeros
-from scipy.linalg import expm
+from scipy.linalg import expm, solve_continuous_are
 
 
 @pytest.fixture(scope="module")
@@ -53,8 +60,51 @@ def test_bad_input(plant):
         design_delay_robust(A, B, G, 0.03, effort=0.5)
     with pytest.raises(ValueError, match="G must be"):
         spectral_abscissa(A, B, G[:, :3], 0.03)
-    with pytest.raises(ValueError, match="no gain within effort 1 x"):  # far beyond what any bounded gain holds
+    with pytest.raises(ValueError, match="no gain within effort 1 "):  # far beyond what any bounded gain holds
         design_delay_robust(A, B, G, 1.0, effort=1.0, starts=1, max_iter=5)
+    with pytest.raises(ValueError, match="G0 must have a nonzero entry"):
+        design_delay_robust(A, B, 0 * G, 0.03)
+    with pytest.raises(ValueError, match="starts must be"):
+        design_delay_robust(A, B, G, 0.03, starts=0)
+    with pytest.raises(ValueError, match="G must be"):
+        design_delay_robust(A, B, G + 1j, 0.03)
+
+
+def test_the_design_does_not_depend_on_units(plant):
+    """Centimetres and degrees for the state, scaled inputs, milliseconds: the same gain in the new units."""
+    A, B, G = plant
+    tau = 1.3 * delay_margin_exact(A, -B @ G).tau_c
+    r = design_delay_robust(A, B, G, tau, starts=2)
+    T, S, c = np.diag([100.0, 180 / np.pi, 100.0, 180 / np.pi]), np.diag([3.0, 0.5]), 1000.0
+    Ti, Si = np.linalg.inv(T), np.linalg.inv(S)
+    q = design_delay_robust(T @ A @ Ti / c, T @ B @ Si / c, S @ G @ Ti, c * tau, starts=2)
+    assert np.abs(Si @ q.G @ T - r.G).max() <= 1e-6 * np.abs(r.G).max()
+    assert q.tau_c / c == pytest.approx(r.tau_c, rel=1e-6) and q.alpha * c == pytest.approx(r.alpha, rel=1e-6)
+    assert q.effort == pytest.approx(r.effort, rel=1e-6)
+    again = design_delay_robust(A, B, G, tau, starts=2)  # deterministic for the seed
+    assert np.array_equal(again.G, r.G)
+
+
+def test_the_design_keeps_the_gain_structure(plant):
+    A, B, G = plant
+    G0 = G.copy()
+    G0[1, 0] = 0.0  # no pitch command from plunge
+    tau = 1.1 * delay_margin_exact(A, -B @ G0).tau_c
+    r = design_delay_robust(A, B, G0, tau, starts=1)
+    assert r.G[1, 0] == 0.0 and r.tau_c > tau and r.effort <= 1.5 + 1e-12
+
+
+def test_the_quadratic_cost():
+    A, B = state_space(30.0)
+    Q, R = LQR_CASES[1].Q, LQR_CASES[1].R
+    G = lqr_gain(A, B, Q, R)
+    J = quadratic_cost(A, B, G, Q, R)
+    assert J == pytest.approx(np.trace(solve_continuous_are(A, B, Q, R)), rel=1e-9)  # the Riccati solution
+    rng = np.random.default_rng(1)
+    for _ in range(5):  # the LQR gain minimises it
+        assert quadratic_cost(A, B, G * (1 + 0.05 * rng.standard_normal(G.shape)), Q, R) > J
+    with pytest.raises(ValueError, match="not Hurwitz"):
+        quadratic_cost(A, B, 0 * G, Q, R)  # past flutter: the open loop is unstable
 
 
 # --- predictor feedback -------------------------------------------------------------------------------
@@ -110,3 +160,51 @@ def test_the_discretised_integral_moves_the_interval_and_converges(plant):
         predictor_interval(A, B, np.zeros_like(K), 0.05)
     with pytest.raises(ValueError, match="tau0 must be >"):
         predictor_interval(A, B, K, 0.0)
+
+
+def test_the_simulated_predictor_loop(plant):
+    """At the true delay tau0 the state follows exp((A - B K)(t - tau0)) after tau0 (to the quadrature's
+    and the step's error, first order in the step); inside the interval the response decays, outside it grows."""
+    A, B, K = plant
+    tau0 = 0.036
+    x0 = np.array([1e-3, 1e-3, 0.0, 0.0])
+    errors = []
+    for dt in (4e-4, 1e-4):
+        r = simulate_predictor(A, B, K, tau0, tau0, 0.5, x0, nodes=256, dt=dt)
+        k0 = int(np.argmin(np.abs(r.t - tau0)))
+        ref = np.array([expm((A - B @ K) * (t - r.t[k0])) @ r.x[k0] for t in r.t[k0:]])
+        errors.append(np.abs(r.x[k0:] - ref).max() / np.abs(ref).max())
+    assert errors[1] < 5e-3 and errors[1] < 0.5 * errors[0]
+    iv = predictor_interval(A, B, K, tau0, nodes=16)
+    for f, grows in ((0.95, False), (1.05, True)):
+        r = simulate_predictor(A, B, K, tau0, f * iv.tau_plus, 5.0, x0, nodes=16)
+        early, late = (np.abs(r.x[(r.t > a) & (r.t < a + 1)]).max() for a in (1.0, 4.0))
+        assert (late > early) == grows
+
+
+def test_the_simulated_predictor_bad_input(plant):
+    A, B, K = plant
+    x0 = np.zeros(4)
+    with pytest.raises(ValueError, match="tau must be >"):
+        simulate_predictor(A, B, K, 0.03, 0.0, 1.0, x0)
+    with pytest.raises(ValueError, match="x0 must be a real finite vector of length 4"):
+        simulate_predictor(A, B, K, 0.03, 0.03, 1.0, x0 + 1j)
+    with pytest.raises(ValueError, match="x0 must be"):
+        simulate_predictor(A, B, K, 0.03, 0.03, 1.0, x0[:3])
+    with pytest.raises(ValueError, match="nodes must be"):
+        simulate_predictor(A, B, K, 0.03, 0.03, 1.0, x0, nodes=1)
+    with pytest.raises(ValueError, match="exceeds 10\\^6"):
+        simulate_predictor(A, B, K, 0.03, 0.03, 1e3, x0, dt=1e-5)
+
+
+def test_the_anchor_finds_the_same_abscissa(plant):
+    """tdscontrol (TDS-CONTROL's Python wrapper, `make anchors`; skipped where not installed): its
+    rightmost root of the LQR loop and of a delay-robust loop equals ours."""
+    tdscontrol = pytest.importorskip("tdscontrol")
+    A, B, G = plant
+    tau = 1.3 * delay_margin_exact(A, -B @ G).tau_c
+    for K in (G, design_delay_robust(A, B, G, tau, starts=1).G):
+        ours = spectral_abscissa(A, B, K, tau).alpha
+        system = tdscontrol.tds([np.asfortranarray(A), np.asfortranarray(-B @ K)], [0.0, tau])
+        theirs = max(z.real for z in tdscontrol.roots(system, ours - 30.0))
+        assert theirs == pytest.approx(ours, abs=1e-9 * max(1.0, abs(ours)))

@@ -9,6 +9,7 @@ import math
 from collections.abc import Mapping
 
 import numpy as np
+from scipy.linalg import solve_continuous_lyapunov
 
 from . import _lazy
 from ._validation import finite_array, finite_scalar, integer, square_matrix
@@ -20,7 +21,7 @@ from .tracking import track_eigenvalues
 control = _lazy.load("control")
 
 __all__ = ["bryson", "LQRWeighting", "LQR_CASES", "lqr_gain", "split_gain", "join_gain",
-           "closed_loop_poles", "associate_poles", "LQRDesign", "design_lqr"]
+           "closed_loop_poles", "associate_poles", "quadratic_cost", "LQRDesign", "design_lqr"]
 
 
 def bryson(maxima):
@@ -213,6 +214,39 @@ def lqr_gain(A, B, Q, R):
         raise ValueError("the LQR gain does not stabilise the system: (Q, A) is not "
                          "detectable on the unstable modes; weight more states")
     return G
+
+
+def quadratic_cost(A, B, G, Q, R):
+    """The cost of Eq. (13) under ``w = -G y`` without delay, averaged over unit initial states.
+
+    ``J = trace(P)``, ``(A - B G)^T P + P (A - B G) + Q + G^T R G = 0``: the expected value of
+    ``int_0^inf (y^T Q y + w^T R w) dt`` for ``y(0)`` of identity covariance. The LQR gain of (Q, R)
+    minimises it (its P is the Riccati solution), so ``J(G) / J(G_LQR) >= 1`` measures what another
+    gain gives up in the LQR's own terms.
+
+    Raises
+    ------
+    ValueError
+        On bad shapes or values, or where ``A - B G`` is not Hurwitz (the cost is infinite).
+
+    Examples
+    --------
+    >>> from airfoil_delay import state_space, LQR_CASES
+    >>> A, B = state_space(30.0)
+    >>> Q, R = LQR_CASES[1].Q, LQR_CASES[1].R
+    >>> G = lqr_gain(A, B, Q, R)
+    >>> bool(quadratic_cost(A, B, G, Q, R) < quadratic_cost(A, B, 1.1 * G, Q, R))
+    True
+    """
+    A, B, G = plant_and_gain(A, B, G)
+    Q = square_matrix("Q", Q, A.shape[0])
+    R = square_matrix("R", R, B.shape[1])
+    Ac = A - B @ G
+    worst = np.linalg.eigvals(Ac).real.max()
+    if worst >= 0:
+        raise ValueError(f"A - B G is not Hurwitz (rightmost pole real part {worst:.3g}): the cost is infinite")
+    P = solve_continuous_lyapunov(Ac.T, -(Q + G.T @ R @ G))
+    return float(np.trace(P))
 
 
 def split_gain(G):

@@ -25,11 +25,11 @@ from scipy.optimize import minimize
 from ._linalg import null_vectors
 from ._validation import finite_scalar, integer
 from .delay import delay_margin_exact, unit_crossings
-from .spectrum import dde_roots
+from .spectrum import _verified_roots, dde_roots
 from .system import plant_and_gain
 
 __all__ = ["SpectralAbscissa", "spectral_abscissa", "RobustDesign", "design_delay_robust", "PredictorInterval",
-           "predictor_interval"]
+           "predictor_interval", "PredictorResponse", "simulate_predictor"]
 
 #: BFGS runs a start may take, each from where the last stopped (a restart forgets the Hessian
 #: estimate that a kink of the abscissa spoils).
@@ -58,7 +58,8 @@ def spectral_abscissa(A, B, G, tau, n_roots=None):
     tau : float
         The delay, s, >= 0.
     n_roots : int, optional
-        Rightmost roots computed (default 2 n): the gap to the next is reported.
+        Rightmost roots computed, in [2, 100 n] (default 4: the rightmost pair and the next, for the
+        gap; more roots cost more collocation degree to verify, 40 x the time at n = 32 for 2 n).
 
     Returns
     -------
@@ -73,9 +74,29 @@ def spectral_abscissa(A, B, G, tau, n_roots=None):
     A, B, G = plant_and_gain(A, B, G)
     tau = finite_scalar("tau", tau, low=0.0)
     n = A.shape[0]
-    n_roots = 2 * n if n_roots is None else integer("n_roots", n_roots, low=1, high=100 * n)
+    n_roots = N_ROOTS if n_roots is None else integer("n_roots", n_roots, low=2, high=100 * n)
+    return _abscissa(A, B, G, tau, n_roots, None)
+
+
+#: Roots :func:`spectral_abscissa` verifies by default (the rightmost pair and the next).
+N_ROOTS = 4
+
+#: Collocation degree of the optimiser's abscissa (one degree, no doubling: 2 ms instead of 40 ms
+#: at n = 4); every result is recomputed by :func:`spectral_abscissa` and certified by the pencil.
+OBJECTIVE_DEGREE = 16
+
+
+def _abscissa(A, B, G, tau, n_roots, N):
+    """:func:`spectral_abscissa` on validated input; ``N``: one collocation degree (polished and
+    verified roots, the degree not doubled) instead of :func:`dde_roots`' converged ones."""
+    n = A.shape[0]
     A1 = -B @ G
-    roots = dde_roots(A, A1, tau, n_roots=n_roots)
+    if N is None or tau == 0:
+        roots = dde_roots(A, A1, tau, n_roots=n_roots)
+    else:
+        roots = _verified_roots(A, A1, tau, N, n_roots)[:n_roots]
+        if roots.size == 0:
+            raise ValueError("no verified root at the optimiser's collocation degree")
     lam = roots[0]
     if lam.imag < 0:
         lam = lam.conjugate()
@@ -105,7 +126,9 @@ class RobustDesign:
     tau_c, omega_c : float
         Its certified delay margin (s, rad/s).
     effort : float
-        ``||G||_F / ||G0||_F`` (<= the bound).
+        ``rms(G / G0)`` over G0's nonzero entries (<= the bound; 1 for ``G0`` itself).
+    norm : float
+        ``||G||_F / ||G0||_F`` (for reference: it depends on the units of the state and input).
     starts : int
         Starts tried (the guesses, then the given gain, then its perturbations).
     """
@@ -116,93 +139,128 @@ class RobustDesign:
     tau_c: float
     omega_c: float
     effort: float
+    norm: float
     starts: int
 
 
 def design_delay_robust(A, B, G0, tau, effort=1.5, starts=4, seed=0, max_iter=200, guesses=()):
     """A static gain minimising the spectral abscissa of the delayed loop at the design delay ``tau``.
 
-    Minimises ``alpha(G) + penalty`` by BFGS (see the module docstring), restarted where it stops at a
-    kink (up to :data:`RESTARTS` runs a start), with the effort bound
-    ``||G||_F <= effort ||G0||_F`` as an exact penalty (``100 |alpha(G0)| + 1`` per unit of excess),
-    from ``G0`` and ``starts - 1`` random perturbations of it (Gaussian, 30 % of each entry's size;
-    deterministic for ``seed``); the best feasible result is returned with its certified tau_c.
+    The gain is sought as ``G = G0 * Z`` (entrywise; where ``G0`` is zero, ``G`` stays zero: its structure
+    is kept) with the effort ``rms(Z) <= effort``, and the objective is ``tau alpha(G)``: a problem without
+    units, so that the result does not depend on the units of the state, the input or time (a diagonal
+    scaling of x or u, or of t, gives the same gain in the new units). It is minimised by BFGS (see the
+    module docstring), restarted where it stops at a kink (up to :data:`RESTARTS` runs a start), the
+    effort bound an exact penalty (``100 |tau alpha(G0)| + 1`` per unit of excess), from ``Z = 1`` and
+    ``starts - 1`` random ``Z = 1 + 0.3 xi`` (xi standard Gaussian, deterministic for ``seed``), after the
+    ``guesses``; the best result, in abscissa, among those the pencil certifies stable for every delay up
+    to ``tau`` is returned with its tau_c.
 
     Parameters
     ----------
     A, B : array_like
         The plant, (n, n) and (n, m).
     G0 : (m, n) array_like
-        The reference gain (LQR, say): the first start and the scale of the effort bound.
+        The reference gain (LQR, say): the first start and the scale of every entry.
     tau : float
         The design delay, s, > 0.
     effort : float
-        In [1, 100]: the bound on ``||G||_F / ||G0||_F``.
+        In [1, 100]: the bound on the root mean square of ``G / G0`` (entrywise).
     starts : int
         In [1, 100].
+    max_iter : int
+        BFGS iterations a run, in [1, 10^4].
     guesses : sequence of (m, n) array_like, optional
         Further gains tried first (a design at a nearby speed, say), scaled onto the bound if outside it.
+
+    Returns
+    -------
+    RobustDesign
 
     Raises
     ------
     ValueError
         On bad input, or where no start gives a loop stable for every delay up to the design delay
         within the bound (certified by the pencil; the design fails: no silent gain).
+
+    Examples
+    --------
+    >>> A, B, G0 = np.array([[0.0, 1.0], [0.0, 0.0]]), np.array([[0.0], [1.0]]), np.array([[1.0, 1.0]])
+    >>> round(delay_margin_exact(A, -B @ G0).tau_c, 3)   # a double integrator under G0: its tau_c
+    0.711
+    >>> r = design_delay_robust(A, B, G0, 0.85, starts=1)
+    >>> bool(r.alpha < 0 < r.alpha_start and r.tau_c > 0.85 and r.effort <= 1.5)
+    True
     """
     A, B, G0 = plant_and_gain(A, B, G0)
     tau = finite_scalar("tau", tau, low=0.0, low_open=True)
     effort = finite_scalar("effort", effort, low=1.0, high=100.0)
     starts = integer("starts", starts, low=1, high=100)
     max_iter = integer("max_iter", max_iter, low=1, high=10**4)
-    shape = G0.shape
-    bound = effort * np.linalg.norm(G0)
-    a0 = spectral_abscissa(A, B, G0, tau).alpha
-    weight = 100.0 * abs(a0) + 1.0
+    free = G0 != 0
+    if not free.any():
+        raise ValueError("G0 must have a nonzero entry (the design scales each entry of G0)")
+    scale = G0[free]
+    n_free = scale.size
+    n_roots = N_ROOTS
 
-    def objective(x):
-        G = x.reshape(shape)
-        sa = spectral_abscissa(A, B, G, tau)
-        norm = np.linalg.norm(G)
-        excess = norm / bound - 1.0
-        if excess > 0:
-            return sa.alpha + weight * excess, (sa.gradient + weight * G / (norm * bound)).reshape(-1)
-        return sa.alpha, sa.gradient.reshape(-1)
+    def gain(z):
+        G = np.zeros_like(G0)
+        G[free] = scale * z
+        return G
+
+    def rms(z):
+        return float(np.sqrt(np.mean(z * z)))
+
+    a0 = spectral_abscissa(A, B, G0, tau).alpha
+    weight = 100.0 * abs(tau * a0) + 1.0
+
+    def objective(z):
+        sa = _abscissa(A, B, gain(z), tau, n_roots, OBJECTIVE_DEGREE)
+        f, g = tau * sa.alpha, tau * sa.gradient[free] * scale
+        r = rms(z)
+        if r > effort:
+            return f + weight * (r / effort - 1.0), g + weight * z / (n_free * r * effort)
+        return f, g
 
     rng = np.random.default_rng(seed)
     best = None
-    extra = [plant_and_gain(A, B, g)[2] for g in guesses]
-    extra = [g * min(1.0, bound / max(np.linalg.norm(g), 1e-300)) for g in extra]
+    extra = []
+    for g in guesses:
+        g = plant_and_gain(A, B, g)[2]
+        z = np.divide(g[free], scale)
+        extra.append(z * min(1.0, effort / max(rms(z), 1e-300)))
     for k in range(len(extra) + starts):
         if k < len(extra):
-            x0 = extra[k].reshape(-1)
+            z0 = extra[k]
         else:
             j = k - len(extra)
-            x0 = G0.reshape(-1) if j == 0 else (G0 * (1.0 + 0.3 * rng.standard_normal(shape))).reshape(-1)
+            z0 = np.ones(n_free) if j == 0 else 1.0 + 0.3 * rng.standard_normal(n_free)
         try:
-            x, f = x0, objective(x0)[0]
+            z, f = z0, objective(z0)[0]
             for _ in range(RESTARTS):  # BFGS stops at a kink (its line search fails): restart from there
-                res = minimize(objective, x, jac=True, method="BFGS", options={"maxiter": max_iter, "gtol": 1e-10})
+                res = minimize(objective, z, jac=True, method="BFGS", options={"maxiter": max_iter, "gtol": 1e-10})
                 if res.fun >= f - 1e-9 * max(1.0, abs(f)):
                     break
-                x, f = res.x, res.fun
+                z, f = res.x, res.fun
         except ValueError:  # a start whose roots the collocation cannot resolve: skipped
             continue
-        G = x.reshape(shape)
-        if np.linalg.norm(G) > bound * (1 + 1e-9):
-            G = G * bound / np.linalg.norm(G)  # onto the bound (the penalty leaves it a hair outside)
-        a = spectral_abscissa(A, B, G, tau).alpha
+        if rms(z) > effort:
+            z = z * effort / rms(z)  # onto the bound (the penalty leaves it a hair outside)
+        G = gain(z)
         try:  # kept only if stable for every delay up to tau (a stability window away from 0 is no design)
+            a = spectral_abscissa(A, B, G, tau).alpha
             m = delay_margin_exact(A, -B @ G)
         except ValueError:
             continue
         if a < 0 and m.tau_c > tau and (best is None or a < best[1]):
-            best = (G, a, m)
+            best = (G, a, m, rms(z))
     if best is None:
-        raise ValueError(f"no gain within effort {effort:g} x ||G0|| makes the loop stable for every delay up to "
-                         f"tau = {tau:g} s from the {len(extra) + starts} starts tried")
-    G, a, m = best
-    return RobustDesign(G, float(a), float(a0), float(m.tau_c), float(m.omega_c), float(np.linalg.norm(G) / np.linalg.norm(G0)),
-                        len(extra) + starts)
+        raise ValueError(f"no gain within effort {effort:g} (rms of G / G0) makes the loop stable for every delay "
+                         f"up to tau = {tau:g} s from the {len(extra) + starts} starts tried")
+    G, a, m, r = best
+    return RobustDesign(G, float(a), float(a0), float(m.tau_c), float(m.omega_c), r,
+                        float(np.linalg.norm(G) / np.linalg.norm(G0)), len(extra) + starts)
 
 
 # --- predictor feedback: finite spectrum assignment and its robustness to the delay ------------------
@@ -338,3 +396,108 @@ def _check_difference_part(A, B, K, tau0, nodes):
         raise ValueError(f"the discretised predictor on {nodes} nodes has an unstable difference part (a root "
                          f"|exp(-s h)| = {np.abs(z).min():.3g} <= 1): infinitely many roots in the right half-plane "
                          "for every delay; use more nodes")
+
+
+@dataclasses.dataclass(frozen=True)
+class PredictorResponse:
+    """Result of :func:`simulate_predictor`: times ``t`` (N,), s; states ``x`` (N, n); the
+    commands ``u`` (N, m) computed at those times (applied ``tau`` later)."""
+
+    t: np.ndarray
+    x: np.ndarray
+    u: np.ndarray
+
+
+def simulate_predictor(A, B, K, tau0, tau, t_end, x0, nodes=16, dt=None):
+    """The plant ``x' = A x + B u(t - tau)`` under predictor feedback built for ``tau0``, as implemented.
+
+    ``u(t) = -K [exp(A tau0) x(t) + sum_i w_i exp(A sigma_i) B u(t - sigma_i)]``, the predictor's
+    integral by the trapezoidal rule on ``nodes`` points ``sigma_i = i h``, ``h = tau0 / (nodes - 1)``
+    (the ``sigma = 0`` term makes it implicit in ``u(t)``: solved exactly). Zero commands before
+    ``t = 0``. The state is advanced by the classical Runge-Kutta method on a step dividing ``h``
+    (so the sum's delays fall on the grid), the delayed command ``u(t - tau)`` read off the record by
+    linear interpolation: commands jump where the sum's terms switch on, so the error is first order
+    in the step near those instants (the default step, ``h / ceil(50 h rho)`` with ``rho`` the largest
+    modulus among the eigenvalues of ``A`` and ``A - B K``, keeps it small on the scale of the response).
+
+    Parameters
+    ----------
+    A, B, K : array_like
+        (n, n), (n, m), (m, n), real.
+    tau0, tau : float
+        The delay the predictor is built for and the true one, s, > 0.
+    t_end : float
+        s, > 0, at most 10^6 steps.
+    x0 : (n,) array_like
+    nodes : int
+        In [2, 10^4].
+    dt : float, optional
+        The largest step, s (default above); the step used divides ``h`` and is at most ``tau / 2``.
+
+    Returns
+    -------
+    PredictorResponse
+
+    Examples
+    --------
+    >>> r = simulate_predictor([[1.0]], [[1.0]], [[3.0]], 0.2, 0.2, 3.0, [1.0], nodes=64)
+    >>> k = int(np.argmin(abs(r.t - 0.2)))    # x' = x + u(t - 0.2): x' = -2 x after tau0 = 0.2
+    >>> bool(abs(r.x[-1, 0] / (r.x[k, 0] * math.exp(-2 * (r.t[-1] - r.t[k]))) - 1) < 0.01)
+    True
+    """
+    A, B, K = plant_and_gain(A, B, K)
+    n, m = B.shape
+    tau0 = finite_scalar("tau0", tau0, low=0.0, low_open=True)
+    tau = finite_scalar("tau", tau, low=0.0, low_open=True)
+    t_end = finite_scalar("t_end", t_end, low=0.0, low_open=True)
+    nodes = integer("nodes", nodes, low=2, high=10**4)
+    x0 = np.asarray(x0)
+    if np.iscomplexobj(x0) or x0.shape != (n,) or not np.all(np.isfinite(x0)):
+        raise ValueError(f"x0 must be a real finite vector of length {n}, got shape {x0.shape}")
+    x0 = x0.astype(float)
+    h = tau0 / (nodes - 1)
+    if dt is None:
+        rho = float(np.abs(np.concatenate([np.linalg.eigvals(A), np.linalg.eigvals(A - B @ K)])).max())
+        dt = 1.0 / (50.0 * max(rho, 1e-300))
+    dt = finite_scalar("dt", dt, low=0.0, low_open=True)
+    dt = min(dt, 0.5 * tau)
+    q = math.ceil(h / dt - 1e-9)  # steps a node
+    dt = h / q
+    steps = math.ceil(t_end / dt - 1e-9)
+    if steps > 10**6:
+        raise ValueError(f"t_end / dt = {steps} steps exceeds 10^6: shorten t_end (s) or raise dt")
+    sig, wts = _trapezoid(tau0, nodes)
+    W = np.array([wts[i] * K @ scipy_expm(A * sig[i]) @ B for i in range(nodes)])  # (nodes, m, m)
+    lead = np.linalg.inv(np.eye(m) + W[0])
+    C = -lead @ K @ scipy_expm(A * tau0)
+    W = -lead @ W[1:]  # u(t) = C x(t) + sum_{i >= 1} W_i u(t - i h)
+    lag = q * np.arange(1, nodes)  # the sum's delays in steps
+    t = dt * np.arange(steps + 1)
+    x = np.zeros((steps + 1, n))
+    u = np.zeros((steps + 1, m))
+    x[0] = x0
+
+    def command(k):
+        past = k - lag
+        ok = past >= 0
+        return C @ x[k] + np.einsum("ikl,il->k", W[ok], u[past[ok]])
+
+    def delayed(time):  # u(time - tau), linear between records, zero before 0
+        s_ = (time - tau) / dt
+        if s_ <= 0:
+            return np.zeros(m)
+        j = min(int(s_), steps - 1)
+        f = s_ - j
+        return (1 - f) * u[j] + f * u[j + 1]
+
+    u[0] = command(0)
+    for k in range(steps):
+        tk, xk = t[k], x[k]
+        k1 = A @ xk + B @ delayed(tk)
+        um = delayed(tk + 0.5 * dt)
+        k2 = A @ (xk + 0.5 * dt * k1) + B @ um
+        k3 = A @ (xk + 0.5 * dt * k2) + B @ um
+        k4 = A @ (xk + dt * k3) + B @ delayed(tk + dt)
+        x[k + 1] = xk + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        u[k + 1] = command(k + 1)
+    return PredictorResponse(t, x, u)
