@@ -77,6 +77,10 @@ PARAMETERS = {
     "kappa5_hard": Parameter("real", -1e9, 1e9, unit="quintic pitch stiffness of the hardening spring, rad^-4"),
     "tau_fraction": Parameter("real", 0.0, 1.0, open=True, high_open=True, unit="delay of the speed sweep over tau_c(V)"),
     "n_orbits": Parameter("int", 2, 2000, unit="cycles a branch"),
+    "design_factor": Parameter("real", 0.0, 10.0, open=True, unit="design delay over the LQR's tau_c"),
+    "response_factor": Parameter("real", 0.0, 10.0, open=True, unit="delay of the responses over the LQR's tau_c"),
+    "effort": Parameter("real", 1.0, 100.0, unit="bound on the rms of G / G_LQR (entrywise) of the delay-robust gain"),
+    "nodes": Parameter("int", 2, 10**4, unit="quadrature nodes of the predictor's integral"),
     "actuator": Parameter("choice", choices=tuple(ACTUATORS)),
     "exact_actuators": Parameter("choices", choices=tuple(ACTUATORS)),
     "cases": Parameter("ints", min(LQR_CASES), max(LQR_CASES), unit="Table 7 cases"),
@@ -112,6 +116,7 @@ BY_ITEM = {
     "fig7": {"n": Parameter("int", 1, 10**5, unit="perturbations")},
     "fig8": {"n": Parameter("int", 1, 10**5, unit="perturbations")},
     "fig13": {"n_speeds": Parameter("int", 1, 2000, unit="speeds")},
+    "ext_delay_design": {"starts": Parameter("int", 1, 100, unit="starts of the delay-robust design a speed")},
 }
 
 #: The most speeds a (V_min, V_max, V_step) or (V_max, dV) may give.
