@@ -11,7 +11,7 @@ NOTEBOOKS := $(sort $(wildcard notebooks/[0-9]*.ipynb))
 JOBS   ?= 2
 PYTEST := MPLBACKEND=Agg OPENBLAS_NUM_THREADS=1 $(BIN)/python -m pytest -n $(JOBS) --dist loadfile
 
-.PHONY: help venv figures update-notebooks test test-fast book explorer bench errata clean distclean
+.PHONY: help venv figures update-notebooks test test-fast book explorer bench anchors errata clean distclean
 
 help:
 	@echo "make figures          run every notebook headlessly: figures/, data/computed/"
@@ -20,6 +20,7 @@ help:
 	@echo "make book             the companion book from the stored notebooks -> build/book/index.html"
 	@echo "make explorer         the explorer (notebook 40) as a web app on localhost (Voila)"
 	@echo "make bench            benchmarks (timings printed, never asserted)"
+	@echo "make anchors          install the pinned anchors bench compares with (benchmarks/anchors.txt)"
 	@echo "make errata           what the errata would change (write: python -m airfoil_delay.paper.errata --write)"
 	@echo "make update-notebooks refresh the stored notebook outputs that nbval compares"
 	@echo "make clean            remove what make figures makes; distclean also .venv"
@@ -55,6 +56,9 @@ explorer: $(STAMP)
 
 bench: $(STAMP)
 	OPENBLAS_NUM_THREADS=1 $(BIN)/python benchmarks/run.py
+
+anchors: $(STAMP)
+	$(BIN)/python -m pip install --quiet -r benchmarks/anchors.txt
 
 errata: $(STAMP)
 	$(BIN)/python -m airfoil_delay.paper.errata

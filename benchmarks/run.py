@@ -41,19 +41,26 @@ from airfoil_delay import (
 from airfoil_delay import unsteady
 from airfoil_delay.certificate import certify_crossings
 from airfoil_delay.delay import _cayley_blocks, _normalise, delay_margin_exact, frequency_sweep
+from airfoil_delay.families import placement_families
 from airfoil_delay.hybrid import critical_delay_hybrid
 from airfoil_delay.nonlinear import cubic_airfoil_loop, hopf_analysis
 from airfoil_delay.paper import clear_caches, reproduce
 from airfoil_delay.paper.studies import parametric_data
 from airfoil_delay.periodic import continue_cycles
 from airfoil_delay.placement import place_knv0
+from airfoil_delay.robust import N_ROOTS, OBJECTIVE_DEGREE, _abscissa, design_delay_robust, predictor_interval, spectral_abscissa
 from airfoil_delay.simulation import default_y0, simulate
+from airfoil_delay.spectrum import _collocation
 from scipy.linalg.lapack import dggev
 
 try:
     import jitcdde  # optional, for the comparison only: never a test dependency
 except ImportError:
     jitcdde = None
+try:
+    import tdscontrol  # optional, the anchor of issue 27's comparison (make anchors): never a test dependency
+except ImportError:
+    tdscontrol = None
 
 
 def best(func, repeat=5, number=1):
@@ -138,6 +145,52 @@ def _hopf_rows():
              "target <= 0.1 s"),
             ("  a branch of 100 cycles (collocation, continuation, Floquet multipliers)",
              best(lambda: continue_cycles(loop, h, n_orbits=100), repeat=1), "target <= 30 s")]
+
+
+def _design_rows():
+    """Issue 27 at 30 m/s: the spectral abscissa and its gradient against the bare collocation
+    eigenproblem (the floor), the delay-robust design, the predictor's interval; and the anchor,
+    tdscontrol's roots of the same loops, where it is installed."""
+    A, B = state_space(30.0)
+    G = design_lqr(30.0).G
+    tau_c = delay_margin_exact(A, -B @ G).tau_c
+    tau_d = 1.3 * tau_c
+    t_sa = best(lambda: spectral_abscissa(A, B, G, tau_d), number=10)
+    t_floor = best(lambda: _collocation(A, -B @ G, tau_d, 48), number=10)
+    rows = [("spectral abscissa and gradient (LQR case 1, 30 m/s, 1.3 tau_c)", t_sa,
+             f"{t_sa / t_floor:.1f} x its last collocation's bare eigvals (N = 48, 196 x 196)")]
+    start = time.perf_counter()
+    r = design_delay_robust(A, B, G, tau_d, starts=4)
+    t_design = time.perf_counter() - start
+    rows.append(("  delay-robust design, 4 starts (BFGS, certified)", t_design,
+                 f"tau_c {tau_c:.4f} -> {r.tau_c:.4f} s (x {r.tau_c / tau_c:.2f}), abscissa {r.alpha_start:.2f} -> "
+                 f"{r.alpha:.2f} 1/s, effort {r.effort:.2f} (rms G / G_LQR); {t_design / t_sa:.0f} x one verified abscissa"))
+    for n in (8, 16, 32):  # growing sizes: random loops (B = I, G = -A1), at half their tau_c
+        A0, A1 = random_loop(n, 1)
+        t_half = 0.5 * delay_margin_exact(A0, A1).tau_c
+        I, G1 = np.eye(n), -A1
+        t_n = best(lambda: spectral_abscissa(A0, I, G1, t_half), repeat=3)
+        t_f = best(lambda: _collocation(A0, A1, t_half, 48), repeat=3)
+        t_o = best(lambda: _abscissa(A0, I, G1, t_half, N_ROOTS, OBJECTIVE_DEGREE), repeat=3)
+        rows.append((f"  n = {n:2d} (random loop, rank 1): spectral abscissa and gradient", t_n,
+                     f"{t_n / t_f:.1f} x the bare eigvals at N = 48 ({49 * n} x {49 * n}); the optimiser's "
+                     f"(N = {OBJECTIVE_DEGREE}) {t_o * 1e3:.2f} ms"))
+    rows.append(("  predictor's interval, exact integral", best(lambda: predictor_interval(A, B, G, tau_d), repeat=3), ""))
+    rows.append(("  predictor's interval, 16 nodes", best(lambda: predictor_interval(A, B, G, tau_d, nodes=16), repeat=3), ""))
+    if tdscontrol is None:
+        rows.append(("  tdscontrol: not installed (make anchors), comparison skipped", math.nan,
+                     "it offers roots only (tds, roots): no design to compare"))
+        return rows
+    fam = placement_families(A, B, paper_poles(A, -1.0))
+    for name, K in (("LQR case 1", G), ("placement V+", fam.plus.G), ("placement V-", fam.minus.G), ("delay-robust", r.G)):
+        system = tdscontrol.tds([np.asfortranarray(A), np.asfortranarray(-B @ K)], [0.0, tau_d])
+        ours = spectral_abscissa(A, B, K, tau_d).alpha
+        theirs = max(z.real for z in tdscontrol.roots(system, ours - 30.0))
+        t_anchor = best(lambda: tdscontrol.roots(system, ours - 30.0), repeat=3)
+        rows.append((f"  tdscontrol roots, {name}", t_anchor,
+                     f"abscissa {theirs:.6f} vs ours {ours:.6f} 1/s (diff {abs(theirs - ours):.1e}); "
+                     f"{t_anchor / t_sa:.1f} x our abscissa with gradient"))
+    return rows
 
 
 def _dispersion_rows():
@@ -419,6 +472,7 @@ def main():
     rows.append(("flutter speed on the exact model (k-method)",
                  best(lambda: flutter_speed(aero="theodorsen"), repeat=3), ""))
     rows += _hopf_rows()
+    rows += _design_rows()
     rows += _dispersion_rows()
     width = max(len(r[0]) for r in rows)
     print(f"{'benchmark':<{width}}  {'time':>10}")
