@@ -5,6 +5,7 @@ from airfoil_delay import LQR_CASES, delay_margin_exact, design_lqr, lqr_gain, s
 from airfoil_delay.lqr import quadratic_cost
 from airfoil_delay.robust import (
     _predictor_matrices,
+    cost_ratio,
     design_delay_robust,
     predictor_interval,
     simulate_predictor,
@@ -92,6 +93,49 @@ def test_the_design_keeps_the_gain_structure(plant):
     tau = 1.1 * delay_margin_exact(A, -B @ G0).tau_c
     r = design_delay_robust(A, B, G0, tau, starts=1)
     assert r.G[1, 0] == 0.0 and r.tau_c > tau and r.effort <= 1.5 + 1e-12
+
+
+def test_the_worst_cost_ratio():
+    """At least 1 against the LQR gain (its P is the least), its gradient against finite differences,
+    and the same in other units of state and input (Q and R converted)."""
+    A, B = state_space(30.0)
+    Q, R = LQR_CASES[1].Q, LQR_CASES[1].R
+    G = lqr_gain(A, B, Q, R)
+    assert cost_ratio(A, B, G, G, Q, R)[0] == pytest.approx(1.0, abs=1e-9)
+    rng = np.random.default_rng(2)
+    G1 = G * (1 + 0.2 * rng.standard_normal(G.shape))
+    c, grad = cost_ratio(A, B, G1, G, Q, R)
+    assert c > 1.0
+    fd = np.zeros_like(G)
+    for i in range(G.shape[0]):
+        for j in range(G.shape[1]):
+            E = np.zeros_like(G)
+            E[i, j] = 1e-6 * abs(G1[i, j])
+            fd[i, j] = (cost_ratio(A, B, G1 + E, G, Q, R)[0] - cost_ratio(A, B, G1 - E, G, Q, R)[0]) / (2 * E[i, j])
+    assert np.abs(fd - grad).max() <= 1e-5 * np.abs(grad).max()
+    T, S = np.diag([100.0, 57.3, 100.0, 57.3]), np.diag([3.0, 0.5])
+    Ti, Si = np.linalg.inv(T), np.linalg.inv(S)
+    c2, _ = cost_ratio(T @ A @ Ti, T @ B @ Si, S @ G1 @ Ti, S @ G @ Ti, Ti.T @ Q @ Ti, Si.T @ R @ Si)
+    assert c2 == pytest.approx(c, rel=1e-9)
+    with pytest.raises(ValueError, match="not Hurwitz"):
+        cost_ratio(A, B, 0 * G, G, Q, R)
+
+
+def test_a_design_within_a_cost_bound(plant):
+    A, B, G = plant
+    Q, R = LQR_CASES[1].Q, LQR_CASES[1].R
+    tau = 1.1 * delay_margin_exact(A, -B @ G).tau_c
+    free = design_delay_robust(A, B, G, tau, starts=1)
+    bounded = design_delay_robust(A, B, G, tau, starts=4, cost=(Q, R, 3.0))
+    assert cost_ratio(A, B, free.G, G, Q, R)[0] > 3.0  # the bound binds
+    assert bounded.cost <= 3.0 * (1 + 1e-6) and bounded.cost == pytest.approx(cost_ratio(A, B, bounded.G, G, Q, R)[0])
+    assert bounded.alpha < 0 and bounded.tau_c > tau
+    with pytest.raises(ValueError, match="cost must be"):
+        design_delay_robust(A, B, G, tau, cost=(Q, R))
+    with pytest.raises(ValueError, match="cost factor must be"):
+        design_delay_robust(A, B, G, tau, cost=(Q, R, 0.5))
+    with pytest.raises(ValueError, match="and cost 1 x G0's"):  # the LQR gain is the only gain of cost 1
+        design_delay_robust(A, B, G, tau, starts=1, cost=(Q, R, 1.0), max_iter=20)
 
 
 def test_the_quadratic_cost():

@@ -241,12 +241,17 @@ def quadratic_cost(A, B, G, Q, R):
     A, B, G = plant_and_gain(A, B, G)
     Q = square_matrix("Q", Q, A.shape[0])
     R = square_matrix("R", R, B.shape[1])
+    return float(np.trace(_cost_matrix(A, B, G, Q, R)))
+
+
+def _cost_matrix(A, B, G, Q, R, name="G"):
+    """P of :func:`quadratic_cost` on validated input (symmetrised); raises where ``A - B G`` is not Hurwitz."""
     Ac = A - B @ G
     worst = np.linalg.eigvals(Ac).real.max()
     if worst >= 0:
-        raise ValueError(f"A - B G is not Hurwitz (rightmost pole real part {worst:.3g}): the cost is infinite")
+        raise ValueError(f"A - B {name} is not Hurwitz (rightmost pole real part {worst:.3g}): the cost is infinite")
     P = solve_continuous_lyapunov(Ac.T, -(Q + G.T @ R @ G))
-    return float(np.trace(P))
+    return 0.5 * (P + P.T)
 
 
 def split_gain(G):

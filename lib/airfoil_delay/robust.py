@@ -11,24 +11,29 @@ described by delay differential algebraic equations, IET Control Theory Appl. 5 
 :func:`spectral_abscissa` gives alpha, its root and the gradient of ``Re`` of that root with respect to
 G (the eigenvalue's sensitivity through the characteristic matrix: ``d lambda / d G_ij = -exp(-lambda tau)
 (w^H B)_i v_j / (w^H Delta'(lambda) v)``, ``v``, ``w`` its right and left null vectors), valid where the
-rightmost root is simple and alone; :func:`design_delay_robust` minimises alpha by BFGS, which works on
+rightmost root is simple and alone; :func:`design_delay_robust` minimises it, in variables without units
+(each entry of the gain over the reference gain's, the delay times alpha), by BFGS, which works on
 such nonsmooth functions (A. S. Lewis and M. L. Overton, Nonsmooth optimization via quasi-Newton methods,
 Math. Program. 141 (2013) 135-163: the first phase of HANSO), from several starts, the given gain among them.
+:func:`predictor_interval` and :func:`simulate_predictor` treat predictor feedback, which removes a known
+delay from the characteristic equation, and what a mismatch of the delay does to it.
 """
 import dataclasses
 import math
 
 import numpy as np
 from scipy.linalg import expm as scipy_expm
+from scipy.linalg import solve_continuous_lyapunov
 from scipy.optimize import minimize
 
 from ._linalg import null_vectors
-from ._validation import finite_scalar, integer
+from ._validation import finite_scalar, integer, square_matrix
 from .delay import delay_margin_exact, unit_crossings
+from .lqr import _cost_matrix
 from .spectrum import _verified_roots, dde_roots
 from .system import plant_and_gain
 
-__all__ = ["SpectralAbscissa", "spectral_abscissa", "RobustDesign", "design_delay_robust", "PredictorInterval",
+__all__ = ["SpectralAbscissa", "spectral_abscissa", "cost_ratio", "RobustDesign", "design_delay_robust", "PredictorInterval",
            "predictor_interval", "PredictorResponse", "simulate_predictor"]
 
 #: BFGS runs a start may take, each from where the last stopped (a restart forgets the Hessian
@@ -111,6 +116,57 @@ def _abscissa(A, B, G, tau, n_roots, N):
     return SpectralAbscissa(float(lam.real), complex(lam), dlam.real, gap)
 
 
+def cost_ratio(A, B, G, G0, Q, R):
+    """The worst ratio over initial states of the delay-free quadratic cost under ``G`` to that under ``G0``.
+
+    ``max_x0 (x0^T P x0) / (x0^T P0 x0)``, the largest eigenvalue of the pencil ``(P, P0)``, where ``P``
+    solves ``(A - B G)^T P + P (A - B G) + Q + G^T R G = 0`` (:func:`airfoil_delay.lqr.quadratic_cost` is
+    its trace) and ``P0`` the same for ``G0``: a ratio without units (a change of state coordinates changes
+    P and P0 alike), 1 for ``G0`` itself and at least 1 for every gain if ``G0`` is the LQR gain of (Q, R).
+    Returns the ratio and its gradient in G, ``2 (R G - B^T P) X``, ``X`` the solution of
+    ``(A - B G) X + X (A - B G)^T + v v^T = 0`` for the pencil's eigenvector ``v`` (``v^T P0 v = 1``),
+    valid where that eigenvalue is simple.
+
+    Raises
+    ------
+    ValueError
+        On bad input, or where ``A - B G`` or ``A - B G0`` is not Hurwitz (an infinite cost), or Q + G0^T R G0
+        is not positive definite (P0 singular).
+
+    Examples
+    --------
+    >>> A, B = np.array([[0.0, 1.0], [0.0, 0.0]]), np.array([[0.0], [1.0]])
+    >>> r, grad = cost_ratio(A, B, [[1.0, 1.0]], [[1.0, 1.0]], np.eye(2), [[1.0]])
+    >>> round(r, 12)
+    1.0
+    """
+    A, B, G = plant_and_gain(A, B, G)
+    G0 = plant_and_gain(A, B, G0)[2]
+    Q = square_matrix("Q", Q, A.shape[0])
+    R = square_matrix("R", R, B.shape[1])
+    return _cost_ratio(A, B, G, Q, R, _cost_factor(A, B, G0, Q, R))
+
+
+def _cost_factor(A, B, G0, Q, R):
+    """The Cholesky factor of G0's cost matrix P0 (raises where it is not positive definite)."""
+    try:
+        return np.linalg.cholesky(_cost_matrix(A, B, G0, Q, R, "G0"))
+    except np.linalg.LinAlgError:
+        raise ValueError("the cost matrix of G0 is not positive definite (Q + G0^T R G0 singular on some "
+                         "mode): the ratio is unbounded") from None
+
+
+def _cost_ratio(A, B, G, Q, R, L0):
+    """:func:`cost_ratio` on validated input, ``L0`` the Cholesky factor of P0."""
+    P = _cost_matrix(A, B, G, Q, R)
+    Li = np.linalg.inv(L0)
+    lam, U = np.linalg.eigh(Li @ P @ Li.T)
+    v = Li.T @ U[:, -1]  # v^T P0 v = 1
+    Ac = A - B @ G
+    X = solve_continuous_lyapunov(Ac, -np.outer(v, v))
+    return float(lam[-1]), 2.0 * (R @ G - B.T @ P) @ X
+
+
 @dataclasses.dataclass(frozen=True)
 class RobustDesign:
     """Result of :func:`design_delay_robust`.
@@ -129,6 +185,8 @@ class RobustDesign:
         ``rms(G / G0)`` over G0's nonzero entries (<= the bound; 1 for ``G0`` itself).
     norm : float
         ``||G||_F / ||G0||_F`` (for reference: it depends on the units of the state and input).
+    cost : float
+        :func:`cost_ratio` of G to G0 where a ``cost`` bound was given, else nan.
     starts : int
         Starts tried (the guesses, then the given gain, then its perturbations).
     """
@@ -140,10 +198,11 @@ class RobustDesign:
     omega_c: float
     effort: float
     norm: float
+    cost: float
     starts: int
 
 
-def design_delay_robust(A, B, G0, tau, effort=1.5, starts=4, seed=0, max_iter=200, guesses=()):
+def design_delay_robust(A, B, G0, tau, effort=1.5, starts=4, seed=0, max_iter=200, guesses=(), cost=None):
     """A static gain minimising the spectral abscissa of the delayed loop at the design delay ``tau``.
 
     The gain is sought as ``G = G0 * Z`` (entrywise; where ``G0`` is zero, ``G`` stays zero: its structure
@@ -172,6 +231,10 @@ def design_delay_robust(A, B, G0, tau, effort=1.5, starts=4, seed=0, max_iter=20
         BFGS iterations a run, in [1, 10^4].
     guesses : sequence of (m, n) array_like, optional
         Further gains tried first (a design at a nearby speed, say), scaled onto the bound if outside it.
+    cost : (Q, R, factor), optional
+        Also bound the delay-free quadratic cost: ``cost_ratio(A, B, G, G0, Q, R) <= factor`` (>= 1; no
+        initial state costs more than ``factor`` times what it costs under G0), a second exact penalty;
+        an iterate whose delay-free loop is unstable is given a wall (the penalty of 10^3 excess).
 
     Returns
     -------
@@ -215,12 +278,28 @@ def design_delay_robust(A, B, G0, tau, effort=1.5, starts=4, seed=0, max_iter=20
     a0 = spectral_abscissa(A, B, G0, tau).alpha
     weight = 100.0 * abs(tau * a0) + 1.0
 
+    if cost is not None:
+        if not isinstance(cost, (tuple, list)) or len(cost) != 3:
+            raise ValueError(f"cost must be (Q, R, factor), got {cost!r}")
+        Q = square_matrix("Q", cost[0], A.shape[0])
+        R = square_matrix("R", cost[1], B.shape[1])
+        factor = finite_scalar("cost factor", cost[2], low=1.0, high=1e6)
+        L0 = _cost_factor(A, B, G0, Q, R)
+
     def objective(z):
-        sa = _abscissa(A, B, gain(z), tau, n_roots, OBJECTIVE_DEGREE)
+        G = gain(z)
+        sa = _abscissa(A, B, G, tau, n_roots, OBJECTIVE_DEGREE)
         f, g = tau * sa.alpha, tau * sa.gradient[free] * scale
         r = rms(z)
         if r > effort:
-            return f + weight * (r / effort - 1.0), g + weight * z / (n_free * r * effort)
+            f, g = f + weight * (r / effort - 1.0), g + weight * z / (n_free * r * effort)
+        if cost is not None:
+            try:
+                c, dc = _cost_ratio(A, B, G, Q, R, L0)
+            except ValueError:  # unstable without delay: a wall the line search backs off from
+                return f + weight * 1e3, g
+            if c > factor:
+                f, g = f + weight * (c / factor - 1.0), g + weight * dc[free] * scale / factor
         return f, g
 
     rng = np.random.default_rng(seed)
@@ -251,16 +330,20 @@ def design_delay_robust(A, B, G0, tau, effort=1.5, starts=4, seed=0, max_iter=20
         try:  # kept only if stable for every delay up to tau (a stability window away from 0 is no design)
             a = spectral_abscissa(A, B, G, tau).alpha
             m = delay_margin_exact(A, -B @ G)
+            c = math.nan if cost is None else _cost_ratio(A, B, G, Q, R, L0)[0]
         except ValueError:
             continue
+        if cost is not None and c > factor * (1 + 1e-6):
+            continue  # the penalty is exact only at convergence: a start that stops outside is no design
         if a < 0 and m.tau_c > tau and (best is None or a < best[1]):
-            best = (G, a, m, rms(z))
+            best = (G, a, m, rms(z), c)
     if best is None:
-        raise ValueError(f"no gain within effort {effort:g} (rms of G / G0) makes the loop stable for every delay "
+        raise ValueError(f"no gain within effort {effort:g} (rms of G / G0)"
+                         f"{'' if cost is None else f' and cost {factor:g} x G0' + chr(39) + 's'} makes the loop stable for every delay "
                          f"up to tau = {tau:g} s from the {len(extra) + starts} starts tried")
-    G, a, m, r = best
+    G, a, m, r, c = best
     return RobustDesign(G, float(a), float(a0), float(m.tau_c), float(m.omega_c), r,
-                        float(np.linalg.norm(G) / np.linalg.norm(G0)), len(extra) + starts)
+                        float(np.linalg.norm(G) / np.linalg.norm(G0)), float(c), len(extra) + starts)
 
 
 # --- predictor feedback: finite spectrum assignment and its robustness to the delay ------------------

@@ -12,12 +12,13 @@ import math
 
 import numpy as np
 
+from .._progress import progress
 from ..delay import delay_margin_exact
 from ..families import placement_families
-from ..lqr import LQR_CASES, design_lqr, quadratic_cost
+from ..lqr import LQR_CASES, design_lqr
 from ..model import state_space
 from ..placement import paper_poles
-from ..robust import design_delay_robust, predictor_interval, simulate_predictor, spectral_abscissa
+from ..robust import cost_ratio, design_delay_robust, predictor_interval, simulate_predictor, spectral_abscissa
 from ..simulation import default_y0, simulate
 from . import figures
 from .items import Item
@@ -28,7 +29,10 @@ __all__ = ["ITEMS", "DelayDesigns", "STATIC", "NODE_STUDY"]
 
 #: The static gains compared, in the order drawn: the paper's LQR case 1, its placement families
 #: (gamma = -1, Sec. 4.3), the delay-robust gain.
-STATIC = ("LQR case 1", "placement V+", "placement V-", "delay-robust")
+STATIC = ("LQR case 1", "placement V+", "placement V-", "delay-robust", "delay-robust, cost-bounded")
+
+#: The delay-robust designs and whether each bounds the delay-free cost too.
+ROBUST = {"delay-robust": False, "delay-robust, cost-bounded": True}
 
 #: Quadrature nodes of the predictor's integral whose stability interval is reported at V.
 NODE_STUDY = (2, 3, 4, 6, 8, 16, 32, 64)
@@ -38,7 +42,8 @@ NODE_STUDY = (2, 3, 4, 6, 8, 16, 32, 64)
 class DelayDesigns:
     """Per speed (arrays over ``speeds``): ``tau_c[name]``, ``omega_c[name]``, ``effort[name]`` (the rms of
     ``G / G_LQR`` entrywise, the bound of the design, without units), ``norm[name]`` (``||G||_F / ||G_LQR||_F``
-    in the paper's SI units), ``cost[name]`` (``J / J_LQR``, the LQR case 1 cost without delay),
+    in the paper's SI units), ``cost[name]`` (:func:`~airfoil_delay.robust.cost_ratio` to the LQR gain: the
+    worst ratio over initial states of the LQR case 1 cost without delay, without units),
     ``alpha[name]`` (the spectral abscissa at the design delay ``tau_d``); ``failed`` the speeds
     where no delay-robust gain was found (nan there). The predictor built for ``tau_d``:
     ``predictor[nodes]`` (N, 2) its interval of stable true delays (``None``: the exact integral).
@@ -54,7 +59,8 @@ class DelayDesigns:
     norm: dict
     cost: dict
     alpha: dict
-    failed: tuple
+    cost_factor: float
+    failed: dict
     nodes: int
     predictor: dict
     V: float
@@ -69,7 +75,7 @@ class DelayDesigns:
                 out.append({"V": float(V), "design": name, "tau_c": self.tau_c[name][k],
                             "omega_c": self.omega_c[name][k], "effort (rms G / G_LQR)": self.effort[name][k],
                             "norm / LQR": self.norm[name][k],
-                            "cost / LQR": self.cost[name][k], "abscissa at tau_d": self.alpha[name][k]})
+                            "worst cost / LQR": self.cost[name][k], "abscissa at tau_d": self.alpha[name][k]})
             for nodes, iv in self.predictor.items():
                 out.append({"V": float(V), "design": f"predictor ({'exact' if nodes is None else nodes})",
                             "tau0": self.tau_d[k], "tau_minus": iv[k, 0], "tau_plus": iv[k, 1]})
@@ -83,40 +89,42 @@ def _nan_row():
     return dict.fromkeys(FIELDS, math.nan)
 
 
-def _static_row(A, B, G, G_lqr, tau_d, Q, R, J_lqr):
+def _static_row(A, B, G, G_lqr, tau_d, Q, R):
     m = delay_margin_exact(A, -B @ G)
     ratio = G[G_lqr != 0] / G_lqr[G_lqr != 0]
     return {"tau_c": m.tau_c, "omega_c": m.omega_c, "effort": float(np.sqrt(np.mean(ratio ** 2))),
             "norm": float(np.linalg.norm(G) / np.linalg.norm(G_lqr)),
-            "cost": quadratic_cost(A, B, G, Q, R) / J_lqr, "alpha": spectral_abscissa(A, B, G, tau_d).alpha}
+            "cost": cost_ratio(A, B, G, G_lqr, Q, R)[0], "alpha": spectral_abscissa(A, B, G, tau_d).alpha}
 
 
-def _data(V_min, V_max, V_step, V, design_factor, response_factor, effort, starts, seed, nodes, t_end, airfoil):
+def _data(V_min, V_max, V_step, V, design_factor, response_factor, effort, cost_factor, starts, seed, nodes, t_end,
+          airfoil):
     p = params_of(airfoil)
     speeds = np.arange(V_min, V_max + V_step / 2, V_step)
     if not np.any(np.isclose(speeds, V)):
         raise ValueError(f"V = {V:g} m/s (the responses) must be one of the speeds swept, {speeds.tolist()}")
     Q, R = LQR_CASES[1].Q, LQR_CASES[1].R
     table = {name: [] for name in STATIC}
-    tau_d, failed, gains_at_V = [], [], {}
+    tau_d, failed, gains_at_V = [], {name: [] for name in ROBUST}, {}
     predictor = {None: [], nodes: []}
-    guess = ()
-    for v in speeds:
+    guess = {name: () for name in ROBUST}
+    for v in progress(list(speeds), "delay designs, speeds", min_items=4):  # seconds a speed
         A, B = state_space(float(v), p)
         G_lqr = design_lqr(float(v), 1, p).G
-        J_lqr = quadratic_cost(A, B, G_lqr, Q, R)
         td = design_factor * delay_margin_exact(A, -B @ G_lqr).tau_c
         tau_d.append(td)
         fam = placement_families(A, B, paper_poles(A, -1.0))
         gains = {"LQR case 1": G_lqr, "placement V+": fam.plus.G, "placement V-": fam.minus.G}
-        try:  # the previous speed's design first: the gain changes smoothly with the speed
-            r = design_delay_robust(A, B, G_lqr, td, effort=effort, starts=starts, seed=seed, guesses=guess)
-            gains["delay-robust"] = r.G
-            guess = (r.G,)
-        except ValueError:
-            failed.append(float(v))
+        for name, bounded in ROBUST.items():
+            try:  # the previous speed's design first: the gain changes smoothly with the speed
+                r = design_delay_robust(A, B, G_lqr, td, effort=effort, starts=starts, seed=seed, guesses=guess[name],
+                                        cost=(Q, R, cost_factor) if bounded else None)
+                gains[name] = r.G
+                guess[name] = (r.G,)
+            except ValueError:  # no design: said in the summary, nan in the data
+                failed[name].append(float(v))
         for name in STATIC:
-            table[name].append(_static_row(A, B, gains[name], G_lqr, td, Q, R, J_lqr) if name in gains else _nan_row())
+            table[name].append(_static_row(A, B, gains[name], G_lqr, td, Q, R) if name in gains else _nan_row())
         for n_ in predictor:
             iv = predictor_interval(A, B, G_lqr, td, nodes=n_)
             predictor[n_].append((iv.tau_minus, iv.tau_plus))
@@ -143,7 +151,8 @@ def _data(V_min, V_max, V_step, V, design_factor, response_factor, effort, start
     s = simulate_predictor(A, B, G_lqr, td, tau_r, t_end, y0, nodes=nodes)
     responses[f"predictor ({nodes} nodes)"] = (s.t, s.x[:, 1])
     return DelayDesigns(speeds, float(design_factor), np.array(tau_d), fields["tau_c"], fields["omega_c"],
-                        fields["effort"], fields["norm"], fields["cost"], fields["alpha"], tuple(failed), int(nodes),
+                        fields["effort"], fields["norm"], fields["cost"], fields["alpha"], float(cost_factor),
+                        {k: tuple(v) for k, v in failed.items()}, int(nodes),
                         {k: np.array(v) for k, v in predictor.items()}, float(V), float(tau_r), node_study,
                         responses)
 
@@ -155,17 +164,21 @@ def _summary(run):
     for name in STATIC:
         lines.append(f"{name:>14}: tau_c = {d.tau_c[name][k]:.4f} s ({d.tau_c[name][k] / d.tau_c['LQR case 1'][k]:.2f} x LQR), "
                      f"omega_c = {d.omega_c[name][k]:.2f} rad/s, abscissa at tau_d = {d.alpha[name][k]:.2f} 1/s, "
-                     f"effort = {d.effort[name][k]:.2f}, ||G|| = {d.norm[name][k]:.2f} x LQR, cost = {d.cost[name][k]:.2f} x LQR")
+                     f"effort = {d.effort[name][k]:.2f}, ||G|| = {d.norm[name][k]:.2f} x LQR, worst cost = {d.cost[name][k]:.2f} x LQR")
     lo, hi = d.predictor[None][k]
     lines.append(f"predictor for tau0 = tau_d (exact integral): stable for {lo:.4f} s < tau < {hi:.4f} s "
                  f"({lo / d.tau_d[k]:.2f} to {hi / d.tau_d[k]:.2f} tau0)")
     for n_, lo, hi, note in d.node_study:
         label = "exact" if n_ is None else f"{n_} nodes"
         lines.append(f"  {label:>9}: " + (note if note else f"{lo:.4f} s < tau < {hi:.4f} s"))
-    ratio = d.tau_c["delay-robust"] / d.tau_c["LQR case 1"]
-    lines.append(f"delay-robust over LQR, {d.speeds[0]:g}-{d.speeds[-1]:g} m/s: tau_c x {np.nanmin(ratio):.2f} to "
-                 f"{np.nanmax(ratio):.2f}" + (f"; no design found at {list(d.failed)} m/s" if d.failed else
-                                              "; a design found at every speed"))
+    for name in ROBUST:
+        ratio = d.tau_c[name] / d.tau_c["LQR case 1"]
+        found = np.isfinite(ratio)
+        lines.append(f"{name} over LQR, {d.speeds[0]:g}-{d.speeds[-1]:g} m/s: "
+                     + (f"tau_c x {np.nanmin(ratio):.2f} to {np.nanmax(ratio):.2f}, worst cost x "
+                        f"{np.nanmin(d.cost[name]):.2f} to {np.nanmax(d.cost[name]):.2f}" if found.any() else "")
+                     + (f"; no design found at {list(d.failed[name])} m/s" if d.failed[name] else
+                        "; a design found at every speed"))
     band = [(lo <= (1 - 0.1) * t and (1 + 0.1) * t <= hi) for (lo, hi), t in zip(d.predictor[d.nodes], d.tau_d)]
     lines.append(f"predictor ({d.nodes} nodes) stable over tau0 +- 10 % at {sum(band)} of {len(band)} speeds")
     for name, (t, a) in d.responses.items():
@@ -178,7 +191,7 @@ def _summary(run):
 
 
 STYLE = {"LQR case 1": ("C0", "-"), "placement V+": ("C2", "--"), "placement V-": ("C4", "-."),
-         "delay-robust": ("C3", "-")}
+         "delay-robust": ("C3", "-"), "delay-robust, cost-bounded": ("C5", "--")}
 
 
 def _figure(run):
@@ -211,11 +224,12 @@ def _figure(run):
         for name in STATIC:
             c, ls = STYLE[name]
             b.plot(d.speeds, d.effort[name], ls, color=c, marker="o", ms=3, label=f"{name}: effort")
-            b.plot(d.speeds, d.cost[name], ls, color=c, marker="x", ms=3, lw=0.6, label=rf"{name}: $J$")
+            b.plot(d.speeds, d.cost[name], ls, color=c, marker="x", ms=3, lw=0.6, label=f"{name}: cost")
         b.set_yscale("log")
         b.set_xlabel("V (m/s)")
         b.set_ylabel("against LQR case 1")
-        b.set_title(r"(b) effort, rms of $G/G_\mathrm{LQR}$ (o); LQR cost $J$ (x)", fontsize=8)
+        b.axhline(d.cost_factor, color="C5", lw=0.6, ls=":", label="cost bound")
+        b.set_title(r"(b) effort, rms of $G/G_\mathrm{LQR}$ (o); worst LQR cost (x)", fontsize=8)
         b.legend(fontsize=5, ncol=2)
         c_ = ax[1][0]
         for name, (t, alpha) in d.responses.items():
@@ -250,7 +264,7 @@ ITEMS = [
          "Extension — Design for the delay: a delay-robust static gain and predictor feedback",
          "extension", "5", "39_extension_delay_design.ipynb",
          setting={"V_min": 25, "V_max": 60, "V_step": 5, "V": 30, "design_factor": 1.3, "response_factor": 1.2,
-                  "effort": 1.5, "starts": 4, "seed": 0, "nodes": 16, "t_end": 3.0, "airfoil": {}},
+                  "effort": 1.5, "cost_factor": 10, "starts": 4, "seed": 0, "nodes": 16, "t_end": 3.0, "airfoil": {}},
          compute=_data, figures={"ext39_delay_design": _figure},
          texts={"summary": _summary}, numbers=lambda run: run.data.rows()),
 ]

@@ -81,6 +81,7 @@ PARAMETERS = {
     "response_factor": Parameter("real", 0.0, 10.0, open=True, unit="delay of the responses over the LQR's tau_c"),
     "effort": Parameter("real", 1.0, 100.0, unit="bound on the rms of G / G_LQR (entrywise) of the delay-robust gain"),
     "nodes": Parameter("int", 2, 10**4, unit="quadrature nodes of the predictor's integral"),
+    "cost_factor": Parameter("real", 1.0, 1e6, unit="bound on the worst delay-free LQR cost over the LQR gain's"),
     "actuator": Parameter("choice", choices=tuple(ACTUATORS)),
     "exact_actuators": Parameter("choices", choices=tuple(ACTUATORS)),
     "cases": Parameter("ints", min(LQR_CASES), max(LQR_CASES), unit="Table 7 cases"),
