@@ -134,7 +134,7 @@ def test_a_design_within_a_cost_bound(plant):
         design_delay_robust(A, B, G, tau, cost=(Q, R))
     with pytest.raises(ValueError, match="cost factor must be"):
         design_delay_robust(A, B, G, tau, cost=(Q, R, 0.5))
-    with pytest.raises(ValueError, match="and cost 1 x G0's"):  # the LQR gain is the only gain of cost 1
+    with pytest.raises(ValueError, match="and cost 1 x that of G0"):  # the LQR gain is the only gain of cost 1
         design_delay_robust(A, B, G, tau, starts=1, cost=(Q, R, 1.0), max_iter=20)
 
 

@@ -275,9 +275,7 @@ def design_delay_robust(A, B, G0, tau, effort=1.5, starts=4, seed=0, max_iter=20
     def rms(z):
         return float(np.sqrt(np.mean(z * z)))
 
-    a0 = spectral_abscissa(A, B, G0, tau).alpha
-    weight = 100.0 * abs(tau * a0) + 1.0
-
+    bound = f"effort {effort:g} (rms of G / G0)"
     if cost is not None:
         if not isinstance(cost, (tuple, list)) or len(cost) != 3:
             raise ValueError(f"cost must be (Q, R, factor), got {cost!r}")
@@ -285,6 +283,9 @@ def design_delay_robust(A, B, G0, tau, effort=1.5, starts=4, seed=0, max_iter=20
         R = square_matrix("R", cost[1], B.shape[1])
         factor = finite_scalar("cost factor", cost[2], low=1.0, high=1e6)
         L0 = _cost_factor(A, B, G0, Q, R)
+        bound += f" and cost {factor:g} x that of G0"
+    a0 = spectral_abscissa(A, B, G0, tau).alpha
+    weight = 100.0 * abs(tau * a0) + 1.0
 
     def objective(z):
         G = gain(z)
@@ -338,9 +339,8 @@ def design_delay_robust(A, B, G0, tau, effort=1.5, starts=4, seed=0, max_iter=20
         if a < 0 and m.tau_c > tau and (best is None or a < best[1]):
             best = (G, a, m, rms(z), c)
     if best is None:
-        raise ValueError(f"no gain within effort {effort:g} (rms of G / G0)"
-                         f"{'' if cost is None else f' and cost {factor:g} x G0' + chr(39) + 's'} makes the loop stable for every delay "
-                         f"up to tau = {tau:g} s from the {len(extra) + starts} starts tried")
+        raise ValueError(f"no gain within {bound} makes the loop stable for every delay up to tau = {tau:g} s "
+                         f"from the {len(extra) + starts} starts tried")
     G, a, m, r, c = best
     return RobustDesign(G, float(a), float(a0), float(m.tau_c), float(m.omega_c), r,
                         float(np.linalg.norm(G) / np.linalg.norm(G0)), float(c), len(extra) + starts)

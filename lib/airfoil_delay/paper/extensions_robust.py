@@ -25,7 +25,7 @@ from .items import Item
 from .published import load_table
 from .results import params_of
 
-__all__ = ["ITEMS", "DelayDesigns", "STATIC", "NODE_STUDY"]
+__all__ = ["ITEMS", "DelayDesigns", "STATIC", "ROBUST", "NODE_STUDY"]
 
 #: The static gains compared, in the order drawn: the paper's LQR case 1, its placement families
 #: (gamma = -1, Sec. 4.3), the delay-robust gain.
@@ -44,8 +44,8 @@ class DelayDesigns:
     ``G / G_LQR`` entrywise, the bound of the design, without units), ``norm[name]`` (``||G||_F / ||G_LQR||_F``
     in the paper's SI units), ``cost[name]`` (:func:`~airfoil_delay.robust.cost_ratio` to the LQR gain: the
     worst ratio over initial states of the LQR case 1 cost without delay, without units),
-    ``alpha[name]`` (the spectral abscissa at the design delay ``tau_d``); ``failed`` the speeds
-    where no delay-robust gain was found (nan there). The predictor built for ``tau_d``:
+    ``alpha[name]`` (the spectral abscissa at the design delay ``tau_d``); ``failed[name]`` the speeds
+    where that delay-robust design found no gain (nan there); ``cost_factor`` the cost-bounded one's bound. The predictor built for ``tau_d``:
     ``predictor[nodes]`` (N, 2) its interval of stable true delays (``None``: the exact integral).
     At ``V``: ``node_study`` rows (nodes, tau_minus, tau_plus, note) and ``responses[name] = (t,
     alpha)`` at ``tau_r``."""
