@@ -27,13 +27,13 @@ from scipy.linalg import solve_continuous_lyapunov
 from scipy.optimize import minimize
 
 from ._linalg import null_vectors
-from ._validation import finite_scalar, integer, square_matrix
+from ._validation import finite_array, finite_scalar, integer, matrix, square_matrix
 from .delay import delay_margin_exact, unit_crossings
 from .lqr import _cost_matrix
 from .spectrum import _verified_roots, dde_roots
 from .system import plant_and_gain
 
-__all__ = ["SpectralAbscissa", "spectral_abscissa", "cost_ratio", "RobustDesign", "design_delay_robust", "PredictorInterval",
+__all__ = ["SpectralAbscissa", "spectral_abscissa", "gain_effort", "cost_ratio", "RobustDesign", "design_delay_robust", "PredictorInterval",
            "predictor_interval", "PredictorResponse", "simulate_predictor"]
 
 #: BFGS runs a start may take, each from where the last stopped (a restart forgets the Hessian
@@ -116,6 +116,29 @@ def _abscissa(A, B, G, tau, n_roots, N):
     return SpectralAbscissa(float(lam.real), complex(lam), dlam.real, gap)
 
 
+def gain_effort(G, G0):
+    """The effort of a gain against a reference one: the root mean square of ``G / G0`` over the entries
+    where ``G0`` is not zero (1 for ``G0`` itself; without units: a scaling of the state or input scales
+    both alike). The bound of :func:`design_delay_robust`.
+
+    Examples
+    --------
+    >>> gain_effort([[2.0, 0.0]], [[1.0, 0.0]])
+    2.0
+    """
+    G0 = finite_array("G0", G0, ndim=2)
+    G = matrix("G", G, G0.shape)
+    free = G0 != 0
+    if not free.any():
+        raise ValueError("G0 must have a nonzero entry (the effort is relative to each entry of G0)")
+    return _rms(G[free] / G0[free])
+
+
+def _rms(z):
+    """Root mean square of an array."""
+    return float(np.sqrt(np.mean(np.square(z))))
+
+
 def cost_ratio(A, B, G, G0, Q, R):
     """The worst ratio over initial states of the delay-free quadratic cost under ``G`` to that under ``G0``.
 
@@ -182,7 +205,7 @@ class RobustDesign:
     tau_c, omega_c : float
         Its certified delay margin (s, rad/s).
     effort : float
-        ``rms(G / G0)`` over G0's nonzero entries (<= the bound; 1 for ``G0`` itself).
+        :func:`gain_effort` of G against G0 (<= the bound; 1 for ``G0`` itself).
     norm : float
         ``||G||_F / ||G0||_F`` (for reference: it depends on the units of the state and input).
     cost : float
@@ -272,9 +295,6 @@ def design_delay_robust(A, B, G0, tau, effort=1.5, starts=4, seed=0, max_iter=20
         G[free] = scale * z
         return G
 
-    def rms(z):
-        return float(np.sqrt(np.mean(z * z)))
-
     bound = f"effort {effort:g} (rms of G / G0)"
     if cost is not None:
         if not isinstance(cost, (tuple, list)) or len(cost) != 3:
@@ -284,14 +304,14 @@ def design_delay_robust(A, B, G0, tau, effort=1.5, starts=4, seed=0, max_iter=20
         factor = finite_scalar("cost factor", cost[2], low=1.0, high=1e6)
         L0 = _cost_factor(A, B, G0, Q, R)
         bound += f" and cost {factor:g} x that of G0"
-    a0 = spectral_abscissa(A, B, G0, tau).alpha
+    a0 = _abscissa(A, B, G0, tau, n_roots, None).alpha
     weight = 100.0 * abs(tau * a0) + 1.0
 
     def objective(z):
         G = gain(z)
         sa = _abscissa(A, B, G, tau, n_roots, OBJECTIVE_DEGREE)
         f, g = tau * sa.alpha, tau * sa.gradient[free] * scale
-        r = rms(z)
+        r = _rms(z)
         if r > effort:
             f, g = f + weight * (r / effort - 1.0), g + weight * z / (n_free * r * effort)
         if cost is not None:
@@ -309,7 +329,7 @@ def design_delay_robust(A, B, G0, tau, effort=1.5, starts=4, seed=0, max_iter=20
     for g in guesses:
         g = plant_and_gain(A, B, g)[2]
         z = np.divide(g[free], scale)
-        extra.append(z * min(1.0, effort / max(rms(z), 1e-300)))
+        extra.append(z * min(1.0, effort / max(_rms(z), 1e-300)))
     for k in range(len(extra) + starts):
         if k < len(extra):
             z0 = extra[k]
@@ -325,11 +345,11 @@ def design_delay_robust(A, B, G0, tau, effort=1.5, starts=4, seed=0, max_iter=20
                 z, f = res.x, res.fun
         except ValueError:  # a start whose roots the collocation cannot resolve: skipped
             continue
-        if rms(z) > effort:
-            z = z * effort / rms(z)  # onto the bound (the penalty leaves it a hair outside)
+        if _rms(z) > effort:
+            z = z * effort / _rms(z)  # onto the bound (the penalty leaves it a hair outside)
         G = gain(z)
         try:  # kept only if stable for every delay up to tau (a stability window away from 0 is no design)
-            a = spectral_abscissa(A, B, G, tau).alpha
+            a = _abscissa(A, B, G, tau, n_roots, None).alpha
             m = delay_margin_exact(A, -B @ G)
             c = math.nan if cost is None else _cost_ratio(A, B, G, Q, R, L0)[0]
         except ValueError:
@@ -337,7 +357,7 @@ def design_delay_robust(A, B, G0, tau, effort=1.5, starts=4, seed=0, max_iter=20
         if cost is not None and c > factor * (1 + 1e-6):
             continue  # the penalty is exact only at convergence: a start that stops outside is no design
         if a < 0 and m.tau_c > tau and (best is None or a < best[1]):
-            best = (G, a, m, rms(z), c)
+            best = (G, a, m, _rms(z), c)
     if best is None:
         raise ValueError(f"no gain within {bound} makes the loop stable for every delay up to tau = {tau:g} s "
                          f"from the {len(extra) + starts} starts tried")
@@ -374,12 +394,14 @@ class PredictorInterval:
     nodes: object
 
 
-def _trapezoid(tau0, nodes):
-    """Nodes and weights of the trapezoidal rule on [0, tau0] (the predictor's integral as implemented)."""
+def _trapezoid(A, B, K, tau0, nodes):
+    """The predictor's integral as implemented, the trapezoidal rule on ``nodes`` points of [0, tau0]:
+    the nodes ``sigma_i`` and the weighted terms ``W_i = w_i K exp(A sigma_i) B`` (nodes, m, m), so that
+    ``K int_0^tau0 exp(A sigma) B u(t - sigma) d sigma ~ sum_i W_i u(t - sigma_i)``."""
     sig = np.linspace(0.0, tau0, nodes)
     wts = np.full(nodes, tau0 / (nodes - 1))
     wts[0] = wts[-1] = 0.5 * tau0 / (nodes - 1)
-    return sig, wts
+    return sig, np.array([w * K @ scipy_expm(A * x) @ B for w, x in zip(wts, sig)])
 
 
 def _predictor_matrices(A, B, K, tau0, s, nodes):
@@ -394,11 +416,10 @@ def _predictor_matrices(A, B, K, tau0, s, nodes):
         # Phi = (sI - A)^-1 (I - exp(-(sI - A) tau0)) B = (sI - A)^-1 B - exp(-s tau0) (sI - A)^-1 exp(A tau0) B
         Phi = R - np.exp(-s * tau0)[:, None, None] * np.linalg.solve(s[:, None, None] * I - A,
                                                                      np.broadcast_to(E0 @ B, (s.size, n, m)))
+        M = np.eye(m) + K @ Phi
     else:
-        sig, wts = _trapezoid(tau0, nodes)
-        EB = np.array([scipy_expm(A * x) @ B for x in sig])  # (nodes, n, m)
-        Phi = np.einsum("i,ikl,si->skl", wts, EB, np.exp(-np.outer(s, sig)))
-    M = np.eye(m) + K @ Phi
+        sig, W = _trapezoid(A, B, K, tau0, nodes)
+        M = np.eye(m) + np.einsum("ikl,si->skl", W, np.exp(-np.outer(s, sig)))
     N = K @ E0 @ R
     return M, N
 
@@ -463,8 +484,8 @@ def _check_difference_part(A, B, K, tau0, nodes):
     (every root z of ``det(sum_i C_i z^i) = 0`` outside the unit circle, ``z = exp(-s h)``), infinitely
     many roots lie in the right half-plane whatever tau, which no frequency grid would show: raise."""
     m = B.shape[1]
-    sig, wts = _trapezoid(tau0, nodes)
-    C = [np.eye(m) * (i == 0) + wts[i] * K @ scipy_expm(A * sig[i]) @ B for i in range(nodes)]
+    C = list(_trapezoid(A, B, K, tau0, nodes)[1])
+    C[0] = np.eye(m) + C[0]
     lead = C[-1]
     if abs(np.linalg.det(lead)) < 1e-14 * max(1.0, np.abs(lead).max()) ** m:
         return  # lower effective degree: the companion below would be singular; checked by the grid only
@@ -549,8 +570,7 @@ def simulate_predictor(A, B, K, tau0, tau, t_end, x0, nodes=16, dt=None):
     steps = math.ceil(t_end / dt - 1e-9)
     if steps > 10**6:
         raise ValueError(f"t_end / dt = {steps} steps exceeds 10^6: shorten t_end (s) or raise dt")
-    sig, wts = _trapezoid(tau0, nodes)
-    W = np.array([wts[i] * K @ scipy_expm(A * sig[i]) @ B for i in range(nodes)])  # (nodes, m, m)
+    W = _trapezoid(A, B, K, tau0, nodes)[1]
     lead = np.linalg.inv(np.eye(m) + W[0])
     C = -lead @ K @ scipy_expm(A * tau0)
     W = -lead @ W[1:]  # u(t) = C x(t) + sum_{i >= 1} W_i u(t - i h)

@@ -18,7 +18,14 @@ from ..families import placement_families
 from ..lqr import LQR_CASES, design_lqr
 from ..model import state_space
 from ..placement import paper_poles
-from ..robust import cost_ratio, design_delay_robust, predictor_interval, simulate_predictor, spectral_abscissa
+from ..robust import (
+    cost_ratio,
+    design_delay_robust,
+    gain_effort,
+    predictor_interval,
+    simulate_predictor,
+    spectral_abscissa,
+)
 from ..simulation import default_y0, simulate
 from . import figures
 from .items import Item
@@ -91,8 +98,7 @@ def _nan_row():
 
 def _static_row(A, B, G, G_lqr, tau_d, Q, R):
     m = delay_margin_exact(A, -B @ G)
-    ratio = G[G_lqr != 0] / G_lqr[G_lqr != 0]
-    return {"tau_c": m.tau_c, "omega_c": m.omega_c, "effort": float(np.sqrt(np.mean(ratio ** 2))),
+    return {"tau_c": m.tau_c, "omega_c": m.omega_c, "effort": gain_effort(G, G_lqr),
             "norm": float(np.linalg.norm(G) / np.linalg.norm(G_lqr)),
             "cost": cost_ratio(A, B, G, G_lqr, Q, R)[0], "alpha": spectral_abscissa(A, B, G, tau_d).alpha}
 
